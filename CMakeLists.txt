@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(cbfnav VERSION 0.1.0 LANGUAGES CXX)
+
+# A CBF-adaptive architecture for visual UAV navigation between two ground robots
+# (Sankaranarayanan et al., ICRA 2024). Modules, in dependency order:
+#   solvers (Eigen, Ipopt, NLopt) <- core (barriers, filters, controllers, mission)
+#   <- estimation (OpenCV ArUco, Ceres) and sim (plant, wind, sensors, camera) <- apps
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CBFNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CBFNAV_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CBFNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CBFNAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CbfnavDependencies)
+include(CbfnavHelpers)
+
+add_subdirectory(solvers)
+add_subdirectory(core)
+add_subdirectory(estimation)
+add_subdirectory(sim)
+add_subdirectory(apps)
+
+if(CBFNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CBFNAV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

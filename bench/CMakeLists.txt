@@ -1,0 +1,1 @@
+# One benchmark program per topic; each is also a CTest smoke test at its smallest size.

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <numbers>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "cbfnav/core/barriers/visual_locking_cbf.h"
+
+namespace cbfnav::core {
+
+/// The mission's parameters. Defaults are the paper's (the `paper` preset) where it gives them;
+/// the others are cbfnav's choices, recorded in docs/deviations.md.
+struct MissionParams {
+  // Take-off.
+  double takeoff_altitude_m = 1.0;       ///< camera-tracked altitude above the base to reach, m
+  double max_altitude_m = 2.5;           ///< never climb above this (above the current frame), m
+
+  // Ascending (frame W, VCBF).
+  Eigen::Vector3d u_D_apriori{1.0, 0.0, 0.0};  ///< a-priori velocity toward the target, body, m/s
+  VisualLockingCbfParams vcbf;                 ///< p_D^C and theta_f (paper: 50 deg)
+  double alpha_v = 5.0;                        ///< VCBF class-K gain, 1/s (paper: 5)
+
+  // Approaching and landing (frame T, DCBF).
+  double focus_altitude_m = 1.75;    ///< K3 while approaching, m (paper: 1.75)
+  double landing_altitude_m = 0.35;  ///< K3 while landing, m (paper: 0.35)
+  double focus_radius_m = 0.1;       ///< ball around the focus point that allows landing, m
+  double heading_tolerance_rad = 5.0 * std::numbers::pi / 180.0;  ///< yaw error to land
+  double alpha_d = 3.5;              ///< DCBF class-K gain, 1/s (paper: 3.5)
+  Eigen::Vector3d K_nominal{1.2, 1.2, 1.2};  ///< diagonal of K in u_T = K (p_goal - p_T), 1/s
+  /// How close to the landing altitude counts as the landing region, m.
+  double landing_region_tolerance_m = 0.02;
+
+  // Touchdown.
+  double touchdown_speed_mps = 0.1;  ///< descent speed below the landing region, m/s
+  double thrust_ramp_s = 1.0;        ///< time to ramp the thrust to zero after contact, s
+  /// Land detector: after the descent has been seen, a vertical speed below this ...
+  double land_detect_speed_mps = 0.03;
+  double land_detect_time_s = 0.3;  ///< ... for this long means contact, s
+
+  // The admissible velocity box U, symmetric, in the phase's velocity frame (paper: 0.1 m/s).
+  Eigen::Vector3d v_max_mps{0.1, 0.1, 0.1};
+
+  // Pose loss.
+  double pose_timeout_s = 0.25;  ///< a pose older than this is not flown on, s
+  double climb_after_s = 1.0;    ///< pose missing this long: climb to reacquire, s
+
+  /// Empty when valid, otherwise the first bad field, its value and the expected range.
+  std::string Validate() const;
+};
+
+}  // namespace cbfnav::core

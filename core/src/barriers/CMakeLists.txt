@@ -1,0 +1,4 @@
+target_sources(cbfnav_core PRIVATE
+  visual_locking_cbf.cc
+  descending_cbf.cc
+  barrier_registry.cc)

@@ -1,0 +1,4 @@
+target_sources(cbfnav_core PRIVATE
+  mission_phase.cc
+  mission_params.cc
+  mission.cc)

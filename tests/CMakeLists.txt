@@ -1,0 +1,6 @@
+# Tests mirror the modules: tests/<module>/ holds the tests of <module>/.
+foreach(module solvers core estimation sim apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

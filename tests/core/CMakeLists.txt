@@ -1,0 +1,1 @@
+# Tests of cbfnav_core, one executable per area.
