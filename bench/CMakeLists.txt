@@ -1,1 +1,9 @@
 # One benchmark program per topic; each is also a CTest smoke test at its smallest size.
+cbfnav_add_benchmark(qp_backends_benchmark SOURCES qp_backends_benchmark.cc LIBS cbfnav::solvers
+                     SMOKE_ARGS --benchmark_repetitions=1)
+# Marker localization per frame (issue 4): render, detect, PnP, Ceres, at 640x400 and 1280x800.
+cbfnav_add_benchmark(estimation_benchmark SOURCES estimation_benchmark.cc
+                     LIBS cbfnav::sim cbfnav::estimation opencv_core
+                     SMOKE_ARGS "--benchmark_filter=BM_(Render/0|Detect/0/0|BaseArrayPose/1|Localize/0/0)")
+target_compile_definitions(estimation_benchmark PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cbfnav_add_benchmark(closed_loop_benchmark SOURCES closed_loop_benchmark.cc LIBS cbfnav::sim)

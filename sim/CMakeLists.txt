@@ -1,7 +1,8 @@
-# The simulated world: plant, wind, sensors (src/plant, issue 3) and the synthetic camera
-# (src/camera, issue 4). Each area's folder lists its own sources with target_sources().
+# The simulated world: plant, wind and sensors (src/plant), the synthetic camera (src/camera)
+# and the closed-loop mission (src/mission). Each area's folder lists its own sources with
+# target_sources().
 set(sim_areas "")
-foreach(area plant camera)
+foreach(area plant camera mission)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
     list(APPEND sim_areas ${area})
   endif()

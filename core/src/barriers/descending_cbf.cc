@@ -53,7 +53,7 @@ DescendingCbfParams SwitchDescendingParams(const Eigen::Vector3d& p_T_D_at_switc
 
   DescendingCbfParams params;
   params.K1 = 1.0 / std::max(l, min_l_m2);   // eq. (K1_K2)
-  params.K2 = -std::numbers::e * (z_peak + K3);
+  params.K2 = std::max(0.0, -std::numbers::e * (z_peak + K3));  // +0, not -0, at z* = -K3
   params.K3 = K3;
   return params;
 }

@@ -221,11 +221,19 @@ void Mission::Command(const MissionObservation& obs, const MissionGuardValues& g
 }
 
 void Mission::CommandTouchdown(const MissionObservation& obs) {
-  // Below the landing region the markers are unreliable (paper): a slow, unfiltered descent on
-  // the IMU to contact, then the thrust ramps down.
+  // Below the landing region the markers are unreliable (paper): a slow descent to contact, not
+  // filtered (the DCBF forbids going below K3), then the thrust ramps down.
   command_.frame = VelocityFrame::kTarget;
   command_.heading_frame = HeadingFrame::kTarget;
-  command_.u_nom = Eigen::Vector3d(0.0, 0.0, params_.touchdown_speed_mps);
+  // Hold the horizontal position on the last pose, propagated by the IMU's dead reckoning (it
+  // is fresh enough for the second or two this takes); without one, hold the velocity.
+  Eigen::Vector2d u_xy = Eigen::Vector2d::Zero();
+  if (obs.target.has_value() && obs.target->pose.valid) {
+    const Eigen::Vector3d p_T_D = obs.target->pose.p_F_D();
+    u_xy = -params_.K_nominal.head<2>().cwiseProduct(p_T_D.head<2>());
+    u_xy = u_xy.cwiseMax(-params_.v_max_mps.head<2>()).cwiseMin(params_.v_max_mps.head<2>());
+  }
+  command_.u_nom = Eigen::Vector3d(u_xy.x(), u_xy.y(), params_.touchdown_speed_mps);
   command_.u = command_.u_nom;
   command_.filtered = false;
   command_.pose_loss = PoseLossResponse::kNone;

@@ -1,0 +1,10 @@
+# `cbfnav`: the drone app. `cbfnav fly` flies one mission in simulation and writes its
+# trajectory, summary and figures.
+add_executable(cbfnav
+  main.cc
+  fly_command.cc
+  mission_output.cc)
+target_link_libraries(cbfnav PRIVATE cbfnav::sim CLI11::CLI11 nlohmann_json::nlohmann_json
+                      ${OpenCV_LIBS})
+target_compile_definitions(cbfnav PRIVATE
+  CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,134 @@
+#include "fly_command.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "cbfnav/estimation/marker_localizer.h"
+#include "cbfnav/sim/camera/frame_recorder.h"
+#include "cbfnav/sim/mission/mission_config.h"
+#include "mission_output.h"
+
+namespace cbfnav::app {
+namespace {
+
+std::string ShellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// Runs the figure script (Python, matplotlib) on the output folder; 0 when it succeeded.
+int MakeFigures(const std::string& out_dir, bool quiet) {
+  const std::string script = std::string(CBFNAV_SOURCE_DIR) + "/scripts/plot_mission.py";
+  const std::string command = "python3 " + ShellQuote(script) + " " + ShellQuote(out_dir);
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    std::cerr << "cbfnav fly: the figure script failed (" << command << ")\n";
+    return 3;
+  }
+  if (!quiet) std::cout << "figures: " << out_dir << "/figures/*.png\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddFlyCommand(CLI::App* app, FlyCommand* o) {
+  CLI::App* fly = app->add_subcommand("fly", "Fly one mission in simulation");
+  fly->add_option("--config", o->config, "Mission file (e.g. configs/setting1.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  fly->add_option("--backend", o->backend, "QP backend of the CBF filter (overrides the config)")
+      ->check(CLI::IsMember(solvers::KnownQpSolverIds()));
+  fly->add_option("--out", o->out, "Output folder")->capture_default_str();
+  fly->add_option("--sensing", o->sensing, "camera (rendered images) or ideal (pose sensor)")
+      ->check(CLI::IsMember({"camera", "ideal"}));
+  fly->add_option("--filter", o->filter, "Safety filter by name (overrides the config)")
+      ->check(CLI::IsMember(core::KnownSafetyFilterNames()));
+  fly->add_option("--fallback", o->fallback,
+                  "Backend asked when the backend fails (empty: none; default: the config's)");
+  fly->add_option("--seed", o->seed, "Seed of every random source (overrides the config)")
+      ->check(CLI::NonNegativeNumber);
+  fly->add_flag("--save-frames", o->save_frames,
+                "Write the camera view with detections drawn to OUT/camera.avi");
+  fly->add_flag("!--no-plots", o->plots, "Skip the figures");
+  fly->add_flag("--quiet", o->quiet, "No progress line");
+}
+
+int RunFly(const FlyCommand& o) {
+  sim::MissionScenario scenario;
+  std::unique_ptr<sim::MissionSimulation> simulation;
+  try {
+    scenario = sim::LoadMissionScenario(o.config);
+    if (!o.backend.empty()) scenario.filter_options.backend = o.backend;
+    if (!o.sensing.empty()) {
+      scenario.sensing = o.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
+    }
+    if (!o.filter.empty()) scenario.filter = o.filter;
+    if (o.fallback != kFromConfig) scenario.filter_options.fallback_backend = o.fallback;
+    if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+    simulation = std::make_unique<sim::MissionSimulation>(scenario);
+  } catch (const std::exception& e) {
+    std::cerr << "cbfnav fly: " << e.what() << "\n";
+    return 2;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) {
+    std::cerr << "cbfnav fly: cannot create " << o.out << ": " << ec.message() << "\n";
+    return 3;
+  }
+
+  std::unique_ptr<sim::FrameRecorder> recorder;
+  sim::CameraPoseSource::FrameObserver observer;
+  if (o.save_frames && scenario.sensing == sim::Sensing::kCamera) {
+    recorder = std::make_unique<sim::FrameRecorder>(o.out + "/camera.avi", scenario.camera.rate_hz);
+    const estimation::CameraModel camera = scenario.camera.camera;
+    observer = [&recorder, camera](const cv::Mat& image,
+                                   const estimation::LocalizationFrame& frame) {
+      recorder->Write(estimation::Annotate(image, frame, camera));
+    };
+  }
+  const auto progress = [&](const sim::MissionProgress& p) {
+    if (o.quiet) return;
+    std::fprintf(stderr, "\r[%7.1f s] %-12s p_T_D = [%+.3f, %+.3f, %+.3f] m   ", p.t_s,
+                 std::string(core::ToString(p.phase)).c_str(), p.p_T_D_true.x(),
+                 p.p_T_D_true.y(), p.p_T_D_true.z());
+  };
+
+  sim::MissionResult result;
+  try {
+    result = simulation->Run(progress, observer);
+  } catch (const std::exception& e) {
+    std::cerr << "\ncbfnav fly: the simulation stopped: " << e.what() << "\n";
+    return 1;
+  }
+  if (!o.quiet) std::fprintf(stderr, "\n");
+
+  const nlohmann::json summary = SummaryJson(scenario, result);
+  try {
+    WriteTrajectoryCsv(result, o.out + "/trajectory.csv");
+    std::ofstream(o.out + "/summary.json") << summary.dump(2) << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "cbfnav fly: " << e.what() << "\n";
+    return 3;
+  }
+  if (!o.quiet) {
+    std::cout << "outcome: " << result.outcome << ", landing error "
+              << result.landing_error_m << " m, touchdown " << result.touchdown_speed_mps
+              << " m/s, mission " << result.mission_time_s << " s, " << result.real_time_factor
+              << "x real time\n"
+              << "wrote " << o.out << "/trajectory.csv, " << o.out << "/summary.json"
+              << (recorder ? ", " + o.out + "/camera.avi" : std::string()) << "\n";
+  }
+  if (o.plots) {
+    if (const int status = MakeFigures(o.out, o.quiet); status != 0) return status;
+  }
+  return result.landed ? 0 : 1;
+}
+
+}  // namespace cbfnav::app

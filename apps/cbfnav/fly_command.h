@@ -1,0 +1,31 @@
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace cbfnav::app {
+
+/// Adds `cbfnav fly` to the app; the returned callback runs it and returns the exit code.
+/// An option value meaning "keep what the config file says".
+inline const std::string kFromConfig = "(config)";
+
+struct FlyCommand {
+  std::string config;
+  std::string backend;
+  std::string out = "out/fly";
+  std::string sensing;
+  std::string filter;
+  std::string fallback = kFromConfig;
+  long long seed = -1;
+  bool save_frames = false;
+  bool plots = true;
+  bool quiet = false;
+};
+
+void AddFlyCommand(CLI::App* app, FlyCommand* options);
+
+/// Exit codes: 0 landed on the target, 1 the mission failed, 2 bad input, 3 output not written.
+int RunFly(const FlyCommand& options);
+
+}  // namespace cbfnav::app

@@ -1,0 +1,138 @@
+#include "mission_output.h"
+
+#include <cmath>
+#include <numbers>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+
+namespace cbfnav::app {
+namespace {
+
+void Put(std::ostream& out, double v) {
+  if (std::isfinite(v)) out << v;
+  else out << "nan";
+}
+
+void Put(std::ostream& out, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) {
+    if (i > 0) out << ',';
+    Put(out, v[i]);
+  }
+}
+
+void Put(std::ostream& out, const std::optional<Eigen::Vector3d>& v) {
+  Put(out, v.value_or(Eigen::Vector3d::Constant(NAN)));
+}
+
+void Put(std::ostream& out, const std::optional<double>& v) { Put(out, v.value_or(NAN)); }
+
+nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  out.precision(9);
+  out << "t_s,phase,"
+         "x_W_true_m,y_W_true_m,z_W_true_m,x_T_true_m,y_T_true_m,z_T_true_m,"
+         "x_D_W_true_m,y_D_W_true_m,z_D_W_true_m,"
+         "x_W_est_m,y_W_est_m,z_W_est_m,x_T_est_m,y_T_est_m,z_T_est_m,"
+         "vx_W_true_mps,vy_W_true_mps,vz_W_true_mps,"
+         "ux_nom_mps,uy_nom_mps,uz_nom_mps,ux_mps,uy_mps,uz_mps,"
+         "vx_des_mps,vy_des_mps,vz_des_mps,ex_mps,ey_mps,ez_mps,"
+         "h_v,h_d,h_v_true,h_d_true,K1,K2,K3,kappa_hat_N,m_hat_kg,"
+         "filtered,filter_status,qp_status,solve_time_s,pose_loss,wind_speed_mps\n";
+  for (const sim::TrajectoryRow& r : result.rows) {
+    Put(out, r.t_s);
+    out << ',' << core::ToString(r.phase) << ',';
+    Put(out, r.p_W_D_true);
+    out << ',';
+    Put(out, r.p_T_D_true);
+    out << ',';
+    Put(out, r.p_D_W_true);
+    out << ',';
+    Put(out, r.p_W_D_est);
+    out << ',';
+    Put(out, r.p_T_D_est);
+    out << ',';
+    Put(out, r.v_W_true);
+    out << ',';
+    Put(out, r.u_nom);
+    out << ',';
+    Put(out, r.u);
+    out << ',';
+    Put(out, r.v_des_i);
+    out << ',';
+    Put(out, r.e_i);
+    out << ',';
+    Put(out, r.h_v);
+    out << ',';
+    Put(out, r.h_d);
+    out << ',' << r.h_v_true << ',' << r.h_d_true << ',' << r.dcbf.K1 << ',' << r.dcbf.K2 << ','
+        << r.dcbf.K3 << ',' << r.kappa_hat_N << ',' << r.m_hat_kg << ',' << (r.filtered ? 1 : 0)
+        << ',' << core::ToString(r.filter_status) << ',' << solvers::ToString(r.qp_status) << ','
+        << r.solve_time_s << ',' << core::ToString(r.pose_loss) << ',' << r.wind_speed_mps
+        << '\n';
+  }
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::MissionResult& r) {
+  nlohmann::json switches = nlohmann::json::array();
+  for (const core::PhaseSwitch& s : r.switches) {
+    switches.push_back({{"t_s", s.t_s},
+                        {"from", core::ToString(s.from)},
+                        {"to", core::ToString(s.to)},
+                        {"K1", s.dcbf.K1},
+                        {"K2", s.dcbf.K2},
+                        {"K3", s.dcbf.K3},
+                        {"p_T_D_m", Vector(s.p_T_D)}});
+  }
+  nlohmann::json touchdown = nullptr;
+  if (r.touchdown) {
+    touchdown = {{"t_s", r.touchdown->t_s},
+                 {"surface", sim::ToString(r.touchdown->surface)},
+                 {"p_T_D_m", Vector(r.touchdown->p_T_D)},
+                 {"p_W_D_m", Vector(r.touchdown->p_W_D)}};
+  }
+  return {
+      {"scenario", scenario.name},
+      {"backend", scenario.filter == "cbf_qp" ? scenario.filter_options.backend : "none"},
+      {"filter", scenario.filter},
+      {"sensing", sim::ToString(scenario.sensing)},
+      {"seed", scenario.seed},
+      {"outcome", r.outcome},
+      {"landed", r.landed},
+      {"landing_error_m", r.touchdown ? nlohmann::json(r.landing_error_m) : nullptr},
+      {"touchdown_speed_mps", r.touchdown ? nlohmann::json(r.touchdown_speed_mps) : nullptr},
+      {"touchdown", touchdown},
+      {"mission_time_s", r.mission_time_s},
+      {"vcbf",
+       {{"theta_f_deg", scenario.autopilot.mission.vcbf.theta_f_rad * 180.0 / std::numbers::pi},
+        {"p_D_C_m", Vector(scenario.autopilot.mission.vcbf.p_D_C)}}},
+      {"switches", switches},
+      {"min_h_v", r.min_h_v},
+      {"min_h_d", r.min_h_d},
+      {"phase_time_s", r.phase_time_s},
+      {"pose_lost_s", r.pose_lost_s},
+      {"solver_time_s",
+       {{"median", r.solve_time.median_s},
+        {"p99", r.solve_time.p99_s},
+        {"max", r.solve_time.max_s},
+        {"count", r.solve_time.count}}},
+      {"filter_status_counts", r.filter_status_counts},
+      {"solver_status_counts", r.qp_status_counts},
+      {"position_loop_overruns", r.position_overruns},
+      {"poses_rejected", r.poses_rejected},
+      {"camera",
+       {{"frames", r.camera_frames},
+        {"render_time_s", r.render_time_s},
+        {"estimate_time_s", r.estimate_time_s}}},
+      {"wall_time_s", r.wall_time_s},
+      {"real_time_factor", r.real_time_factor},
+  };
+}
+
+}  // namespace cbfnav::app

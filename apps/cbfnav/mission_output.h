@@ -1,0 +1,19 @@
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cbfnav/sim/mission/mission_simulation.h"
+
+namespace cbfnav::app {
+
+/// Writes result.rows as CSV (one row per position-loop step; the header names each column
+/// with its frame and unit). Throws std::runtime_error when the file cannot be written.
+void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& path);
+
+/// The summary.json document: outcome, landing error, switches with their K1 K2 K3, minimum
+/// barrier values per phase, solver time statistics and status counts, timing.
+nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::MissionResult& result);
+
+}  // namespace cbfnav::app

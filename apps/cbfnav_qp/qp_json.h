@@ -1,0 +1,32 @@
+#pragma once
+
+// The JSON-lines format of cbfnav-qp (docs/cbfnav_qp.md).
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cbfnav/solvers/qp_problem.h"
+#include "cbfnav/solvers/qp_result.h"
+
+namespace cbfnav::apps {
+
+/// Parses one input line {"u_nom": [..], "A": [[..], ..], "b": [..], "lo": [..], "hi": [..]}
+/// (plus an optional "id" of any type, echoed back) into *problem and *id. Returns an empty
+/// string on success, otherwise what is wrong (malformed JSON, a missing or unknown key, a
+/// value that is not an array of numbers, ragged rows). Sizes and finiteness are left to
+/// ValidateQpProblem.
+std::string ParseProblemLine(const std::string& line, solvers::QpProblem* problem,
+                             nlohmann::ordered_json* id);
+
+/// The output line, keys in this order: {"u": [..], "status": "..", "iterations": ..,
+/// "solve_time_s": .., "objective": .., "message": ".."} (plus "id" when given). u and objective
+/// are given only for a solved problem ([] and null otherwise).
+nlohmann::ordered_json ResultLine(const solvers::QpResult& result,
+                                  const nlohmann::ordered_json& id);
+
+/// The output line for a line that never reached a solver.
+nlohmann::ordered_json InvalidInputLine(const std::string& message,
+                                        const nlohmann::ordered_json& id);
+
+}  // namespace cbfnav::apps

@@ -1,0 +1,97 @@
+#pragma once
+
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "cbfnav/core/control/adaptive_velocity_controller.h"
+#include "cbfnav/core/control/attitude_controller.h"
+#include "cbfnav/core/control/flight_controller.h"
+#include "cbfnav/core/control/quad_x_mixer.h"
+#include "cbfnav/core/mission/mission.h"
+#include "cbfnav/core/navigation/relative_navigator.h"
+
+namespace cbfnav::core {
+
+struct AutopilotParams {
+  MissionParams mission;
+  FlightControllerParams flight = FlightControllerParams::Tuned();
+  RelativeNavigatorParams navigation;
+  /// The position loop (mission, safety filter, adaptive velocity tracker), Hz. 100 Hz: more
+  /// than ten times the velocity loop's bandwidth (~4 rad/s), three steps per 30 Hz camera
+  /// frame, and a 10 ms budget that even the slowest backend meets (docs/mission.md).
+  double position_rate_hz = 100.0;
+  /// The heading setpoint turns toward the mission's at most this fast, rad/s, so that the
+  /// target stays in view while the drone yaws over it.
+  double max_yaw_rate_radps = 30.0 * std::numbers::pi / 180.0;
+  /// The mission sees the robots from the body frame with its attitude low-passed over this
+  /// time, s (0: the instantaneous body frame, as the paper): the steady tilt into the wind
+  /// counts, the attitude loop's fast tilting does not feed back into the barriers.
+  double body_frame_time_constant_s = 1.0;
+
+  std::string Validate() const;
+};
+
+/// What one Autopilot::Step() decided, for the rotors and for the log.
+struct AutopilotOutput {
+  Eigen::Vector4d rotor_speed_radps = Eigen::Vector4d::Zero();
+  bool position_step = false;          ///< the position loop ran this step
+  RobotFrame frame = RobotFrame::kBase;  ///< frame i of the velocity and attitude loops
+  Eigen::Vector3d v_des_i = Eigen::Vector3d::Zero();  ///< eq. (des_vel), m/s
+  VelocityCommand velocity;            ///< the adaptive tracker's last output
+  AttitudeCommand attitude;            ///< this step's attitude output
+  double yaw_setpoint_rad = 0.0;       ///< rate-limited heading in frame i
+  /// Position steps whose filter time exceeded the position period (a backend too slow for the
+  /// rate is reported, not hidden).
+  int overruns = 0;
+};
+
+/// The drone's onboard software, as the paper's block diagram (Fig. 4) draws it: relative
+/// navigation from the markers and the IMU, the switched-CBF mission and its safety filter, the
+/// adaptive velocity tracker at the position rate, and the attitude PID and mixer at the IMU
+/// rate. Middleware-free: a simulator, a ROS 2 node or a MAVLink bridge feeds it IMU samples and
+/// pose measurements and calls Step() at the attitude rate. No allocation per step, never throws.
+class Autopilot {
+ public:
+  /// Throws std::invalid_argument when a part's params are invalid or `filter` is null.
+  Autopilot(const AutopilotParams& params, std::unique_ptr<SafetyFilter> filter);
+
+  void Reset();
+
+  void OnImu(const InertialState& imu_N) { navigator_.AddImu(imu_N); }
+  bool OnPose(const RelativePoseMeasurement& measurement) {
+    return navigator_.AddPose(measurement);
+  }
+
+  /// Runs the position loop when it is due and the attitude loop always; dt_s is the time since
+  /// the previous call.
+  const AutopilotOutput& Step(double t_s, double dt_s) noexcept;
+
+  const Mission& mission() const { return mission_; }
+  const MissionCommand& mission_command() const { return mission_command_; }
+  const RelativeNavigator& navigator() const { return navigator_; }
+  const AdaptiveVelocityController& velocity_controller() const { return velocity_; }
+  const AutopilotParams& params() const { return params_; }
+  int overruns() const { return output_.overruns; }
+
+ private:
+  void PositionStep(double t_s);
+
+  AutopilotParams params_;
+  RelativeNavigator navigator_;
+  Mission mission_;
+  AdaptiveVelocityController velocity_;
+  AttitudeController attitude_;
+  QuadXMixer mixer_;
+  AutopilotOutput output_;
+  MissionCommand mission_command_;
+  double position_period_s_;
+  double next_position_s_ = 0.0;
+  double last_position_s_ = 0.0;
+  Eigen::Quaterniond q_N_Dbar_ = Eigen::Quaterniond::Identity();  // smoothed attitude
+  bool started_ = false;
+};
+
+}  // namespace cbfnav::core

@@ -1,0 +1,114 @@
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "cbfnav/core/control/vehicle_state.h"
+
+namespace cbfnav::core {
+
+/// Gains of the attitude PID of eq. (att_control), diagonal, per body axis (roll, pitch, yaw).
+struct AttitudeParams {
+  Eigen::Vector3d K_p_Nm_per_rad{0.1, 0.1, 0.1};
+  Eigen::Vector3d K_d_Nms_per_rad{0.03, 0.03, 0.03};
+  Eigen::Vector3d K_i_Nm_per_rad_s{0.01, 0.01, 0.01};
+  /// Anti-windup: the integral term's torque K_i int(e_R) is kept within this per axis, N m.
+  Eigen::Vector3d max_integral_torque_Nm{0.3, 0.3, 0.1};
+  /// The integral runs only while ||e_R|| <= this (||e_R|| <= 1 always, so 1 means always, as
+  /// in the paper): a large transient (a tilted start, a heading change) winds it up and leaves
+  /// a slow tail; steady offsets (CoM, motor mismatch) live well inside the band.
+  double integral_band = 1.0;
+  /// Torque command limit per axis, N m (the mixer desaturates what remains).
+  Eigen::Vector3d max_torque_Nm{4.0, 4.0, 1.0};
+  /// Steps longer than this (s) are treated as invalid input.
+  double max_dt_s = 0.1;
+
+  /// The paper's gains (K_p 0.1, K_d 0.03, K_i 0.01). In N m they give the X500
+  /// (J_xx = 0.0217 kg m^2) an attitude bandwidth of sqrt(0.1 / 0.0217) = 2.1 rad/s at a damping
+  /// ratio of 0.32: slower than the velocity loop it serves (see docs/deviations.md).
+  static AttitudeParams Paper();
+  /// Roll/pitch bandwidth 15 rad/s, yaw 5 rad/s, damping ratio 0.7 on the X500's nominal
+  /// inertia: K_p = J w^2, K_d = 2 zeta w J, K_i = K_p w / 10, integrating within 0.05 (3 deg).
+  static AttitudeParams Tuned();
+
+  /// Empty when valid, otherwise the first field out of range, its value and the range.
+  std::string Validate() const;
+};
+
+/// One attitude step's input, frame i in {W, T} (z-down, level).
+struct AttitudeInput {
+  Eigen::Quaterniond q_i_D = Eigen::Quaterniond::Identity();  ///< measured attitude R_i^D
+  Eigen::Vector3d omega_D = Eigen::Vector3d::Zero();         ///< measured body rate, rad/s
+  Eigen::Vector3d tau_p_i = Eigen::Vector3d::Zero();  ///< force of eq. (pos_control), N
+  /// Desired heading psi: the paper's X' = [cos psi, sin psi, 0] in i (the paper fixes psi = 0).
+  double yaw_des_rad = 0.0;
+  /// Desired body rate in the desired body frame, rad/s (feed-forward; zero when not known).
+  Eigen::Vector3d omega_des_D = Eigen::Vector3d::Zero();
+  double dt_s = 0.0;  ///< time since the previous step, s
+};
+
+/// The attitude input for a measured state and the velocity loop's force, all in frame i.
+AttitudeInput MakeAttitudeInput(const InertialState& state_i, const Eigen::Vector3d& tau_p_i,
+                                double yaw_des_rad, double dt_s);
+
+/// One attitude step's output.
+struct AttitudeCommand {
+  double thrust_N = 0.0;  ///< collective thrust along -Z_D: tau_p projected on the current axis
+  Eigen::Vector3d torque_D = Eigen::Vector3d::Zero();  ///< body torque tau_q, N m
+  Eigen::Quaterniond q_i_des = Eigen::Quaterniond::Identity();  ///< R_i^des
+  Eigen::Vector3d e_R = Eigen::Vector3d::Zero();      ///< SO(3) attitude error, rad (~ angle)
+  Eigen::Vector3d e_omega = Eigen::Vector3d::Zero();  ///< rate error, rad/s
+  bool input_invalid = false;  ///< a non-finite input or a bad dt (see AttitudeController)
+};
+
+/// The attitude PID of eq. (att_control) on the SO(3) error, with the errors signed as in Lee et
+/// al. (2010): e_R = 1/2 (R_des^T R - R^T R_des)^v, e_omega = omega - R^T R_des omega_des,
+///   tau_q = -K_p e_R - K_d e_omega - K_i int(e_R) dt.
+/// The paper's epsilon = 1/2 (R^T R_des - R_des^T R)^v is -e_R and its epsilon_dot is -e_omega,
+/// so with its printed "-K_p epsilon - K_d epsilon_dot" the loop would push away from R_des: we
+/// keep the paper's gains and errors with the stabilizing sign (docs/deviations.md).
+/// Step() does not allocate and never throws. On a non-finite attitude or rate it returns zero
+/// torque and the last valid thrust; on a non-finite tau_p it keeps the last valid R_des and
+/// thrust; on a bad dt it does not integrate. Each case sets input_invalid.
+class AttitudeController {
+ public:
+  /// Throws std::invalid_argument when params.Validate() fails.
+  explicit AttitudeController(const AttitudeParams& params = AttitudeParams::Tuned());
+
+  AttitudeCommand Step(const AttitudeInput& input) noexcept;
+
+  /// Clears the integral and the remembered R_des and thrust.
+  void Reset();
+
+  const Eigen::Vector3d& integral_rad_s() const { return integral_; }
+  const AttitudeParams& params() const { return params_; }
+
+ private:
+  AttitudeParams params_;
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d last_R_des_ = Eigen::Matrix3d::Identity();
+  double last_thrust_N_ = 0.0;
+  double heading_yaw_rad_ = 0.0;
+  double heading_cos_ = 1.0;
+  double heading_sin_ = 0.0;
+};
+
+/// The desired rotation R_i^des = [X Y Z] of section con_arc: Z = -tau/||tau|| (the body's
+/// down axis opposes the force), Y = Z x X' / ||Z x X'||, X = Y x Z, X' = [cos psi, sin psi, 0].
+/// A force with no upward part is treated as straight up; when Z is parallel to X' (a horizontal
+/// force along the heading) Y' = [-sin psi, cos psi, 0] fixes the heading instead.
+Eigen::Matrix3d DesiredRotation(const Eigen::Vector3d& tau_p_i, double yaw_des_rad);
+
+/// The same with X' given as cos(psi), sin(psi).
+Eigen::Matrix3d DesiredRotationForHeading(const Eigen::Vector3d& tau_p_i, double cos_yaw,
+                                          double sin_yaw);
+
+/// e_R = 1/2 (R_des^T R - R^T R_des)^v; ||e_R|| = sin(angle between R and R_des).
+Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_i_D, const Eigen::Matrix3d& R_i_des);
+
+/// The vee map of a 3x3 matrix's skew part: [S]_x -> s.
+Eigen::Vector3d Vee(const Eigen::Matrix3d& skew);
+
+}  // namespace cbfnav::core

@@ -1,0 +1,64 @@
+#pragma once
+
+#include "cbfnav/core/control/adaptive_velocity_controller.h"
+#include "cbfnav/core/control/attitude_controller.h"
+#include "cbfnav/core/control/quad_x_mixer.h"
+#include "cbfnav/core/control/vehicle_state.h"
+
+namespace cbfnav::core {
+
+struct FlightControllerParams {
+  AdaptiveVelocityParams velocity;
+  AttitudeParams attitude;
+  QuadXMixerParams mixer;
+
+  /// Both loops with the paper's values (K_v is ours: the paper gives none).
+  static FlightControllerParams Paper();
+  /// Both loops tuned for the simulated X500 (docs/deviations.md).
+  static FlightControllerParams Tuned();
+};
+
+/// What the mission asks of the inner loops, in the same frame i as the state.
+struct FlightSetpoint {
+  Eigen::Vector3d v_des_i = Eigen::Vector3d::Zero();  ///< eq. (des_vel), m/s
+  double yaw_des_rad = 0.0;                           ///< heading psi of X', rad
+};
+
+/// Everything one cascade step decided, for logging.
+struct FlightCommand {
+  RotorCommand rotors;
+  VelocityCommand velocity;
+  AttitudeCommand attitude;
+
+  /// Any stage saw invalid input (its safe command was used).
+  bool input_invalid() const {
+    return velocity.input_invalid || attitude.input_invalid || rotors.input_invalid;
+  }
+};
+
+/// The paper's two inner loops and the mixer in one call: velocity tracker -> desired rotation
+/// and attitude PID -> rotor speeds. Frame i is whichever z-down level frame the state and the
+/// setpoint are given in (W while ascending, T while descending); the adaptive estimates are
+/// scalars (and a horizontal force) that carry over a frame switch. No allocation, never throws.
+class FlightController {
+ public:
+  /// Throws std::invalid_argument when a part's params are invalid, or when the velocity loop
+  /// may ask more thrust than the mixer's rotors can give (velocity.max_thrust_N > 4 f_max).
+  explicit FlightController(const FlightControllerParams& params = FlightControllerParams::Tuned());
+
+  FlightCommand Step(const InertialState& state_i, const FlightSetpoint& setpoint,
+                     double dt_s) noexcept;
+
+  void Reset();
+
+  const AdaptiveVelocityController& velocity() const { return velocity_; }
+  const AttitudeController& attitude() const { return attitude_; }
+  const QuadXMixer& mixer() const { return mixer_; }
+
+ private:
+  AdaptiveVelocityController velocity_;
+  AttitudeController attitude_;
+  QuadXMixer mixer_;
+};
+
+}  // namespace cbfnav::core

@@ -1,0 +1,1 @@
+target_sources(cbfnav_core PRIVATE autopilot.cc)

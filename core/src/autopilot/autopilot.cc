@@ -1,0 +1,148 @@
+#include "cbfnav/core/autopilot/autopilot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "cbfnav/core/common/text.h"
+
+namespace cbfnav::core {
+namespace {
+
+double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// A robot frame seen from another body-fixed frame B instead of D: p_B^F = R_B^D p_D^F,
+// R_B^F = R_B^D R_D^F. The drone's position in F (p_F_D) is unchanged.
+std::optional<StampedFramePose> SeenFrom(std::optional<StampedFramePose> seen,
+                                         const Eigen::Matrix3d& R_B_D) {
+  if (seen.has_value()) {
+    seen->pose.p_D_F = R_B_D * seen->pose.p_D_F;
+    seen->pose.q_D_F = Eigen::Quaterniond(R_B_D * seen->pose.R_D_F());
+  }
+  return seen;
+}
+
+RobotFrame FrameOf(VelocityFrame frame) {
+  return frame == VelocityFrame::kBody ? RobotFrame::kBase : RobotFrame::kTarget;
+}
+
+}  // namespace
+
+std::string AutopilotParams::Validate() const {
+  if (!(std::isfinite(position_rate_hz) && position_rate_hz >= 1.0 && position_rate_hz <= 1e4)) {
+    return "position_rate_hz = " + FormatNumber(position_rate_hz) + " is outside [1, 10000]";
+  }
+  if (!(std::isfinite(body_frame_time_constant_s) && body_frame_time_constant_s >= 0.0 &&
+        body_frame_time_constant_s <= 60.0)) {
+    return "body_frame_time_constant_s = " + FormatNumber(body_frame_time_constant_s) +
+           " is outside [0, 60]";
+  }
+  if (!(std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.0)) {
+    return "max_yaw_rate_radps = " + FormatNumber(max_yaw_rate_radps) + " must be > 0";
+  }
+  return {};
+}
+
+Autopilot::Autopilot(const AutopilotParams& params, std::unique_ptr<SafetyFilter> filter)
+    : params_(params),
+      navigator_(params.navigation),
+      mission_(params.mission, std::move(filter)),
+      velocity_(params.flight.velocity),
+      attitude_(params.flight.attitude),
+      mixer_(params.flight.mixer),
+      position_period_s_(1.0 / params.position_rate_hz) {
+  if (std::string why = params_.Validate(); !why.empty()) {
+    throw std::invalid_argument("autopilot: " + why);
+  }
+}
+
+void Autopilot::Reset() {
+  navigator_.Reset();
+  mission_.Reset();
+  velocity_.Reset();
+  attitude_.Reset();
+  output_ = AutopilotOutput{};
+  mission_command_ = MissionCommand{};
+  next_position_s_ = 0.0;
+  started_ = false;
+}
+
+void Autopilot::PositionStep(double t_s) {
+  // The mission sees the robots from the smoothed body frame Dbar (the body's attitude low-passed
+  // over body_frame_time_constant_s), not from the instantaneous body: the steady tilt into the
+  // wind still counts, the fast tilting of the attitude loop does not feed back into the CBF
+  // (docs/deviations.md, "The VCBF's frame").
+  const InertialState imu_N = navigator_.StateIn(RobotFrame::kBase);
+  const double dt = started_ ? t_s - last_position_s_ : position_period_s_;
+  const double tau = params_.body_frame_time_constant_s;
+  q_N_Dbar_ = started_ && tau > 0.0 ? q_N_Dbar_.slerp(dt / (tau + dt), imu_N.q_i_D).normalized()
+                                    : imu_N.q_i_D.normalized();
+  const Eigen::Matrix3d R_Dbar_N = q_N_Dbar_.conjugate().toRotationMatrix();
+  const Eigen::Matrix3d R_Dbar_D = R_Dbar_N * imu_N.R_i_D();
+  MissionObservation obs;
+  obs.t_s = t_s;
+  obs.base = SeenFrom(navigator_.Frame(RobotFrame::kBase), R_Dbar_D);
+  obs.target = SeenFrom(navigator_.Frame(RobotFrame::kTarget), R_Dbar_D);
+  obs.v_D = R_Dbar_N * imu_N.v_i;
+  mission_command_ = mission_.Step(obs);
+
+  const RobotFrame frame = FrameOf(mission_command_.frame);
+  const InertialState state_i = navigator_.StateIn(frame);
+  if (frame != output_.frame || !started_) {
+    // A new frame i: start the heading setpoint where the drone points now.
+    output_.yaw_setpoint_rad = HeadingOf(state_i.R_i_D());
+    output_.frame = frame;
+  }
+  // eq. (des_vel): body-frame velocities are flown in W through R_W^D, with Dbar for D.
+  output_.v_des_i = mission_command_.frame == VelocityFrame::kBody
+                        ? Eigen::Vector3d(state_i.R_i_D() * R_Dbar_D.transpose() *
+                                          mission_command_.u)
+                        : mission_command_.u;
+  output_.velocity = velocity_.Step(state_i.v_i, output_.v_des_i, dt);
+
+  const double max_turn = params_.max_yaw_rate_radps * dt;
+  const double turn = WrapAngle(mission_command_.yaw_des_rad - output_.yaw_setpoint_rad);
+  output_.yaw_setpoint_rad =
+      WrapAngle(output_.yaw_setpoint_rad + std::clamp(turn, -max_turn, max_turn));
+
+  if (mission_command_.filtered && mission_command_.filter.solve_time_s > position_period_s_) {
+    ++output_.overruns;
+  }
+  last_position_s_ = t_s;
+  started_ = true;
+}
+
+const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
+  output_.position_step = false;
+  if (!started_ || t_s + 1e-9 >= next_position_s_) {
+    const bool first = !started_;
+    PositionStep(t_s);
+    output_.position_step = true;
+    // Keep the position loop on its own grid; after a stall, restart the grid from now.
+    next_position_s_ = first ? t_s + position_period_s_ : next_position_s_ + position_period_s_;
+    if (next_position_s_ <= t_s) next_position_s_ = t_s + position_period_s_;
+  }
+
+  const InertialState state_i = navigator_.StateIn(output_.frame);
+  AttitudeInput input;
+  input.q_i_D = state_i.q_i_D;
+  input.omega_D = state_i.omega_D;
+  input.tau_p_i = output_.velocity.tau_p_i;
+  input.yaw_des_rad = output_.yaw_setpoint_rad;
+  input.dt_s = dt_s;
+  output_.attitude = attitude_.Step(input);
+
+  const double scale = std::clamp(mission_command_.thrust_scale, 0.0, 1.0);
+  if (mission_command_.phase == MissionPhase::kLanded || scale == 0.0) {
+    output_.rotor_speed_radps.setZero();  // motors off
+    return output_;
+  }
+  const RotorCommand rotors = mixer_.Mix(scale * output_.attitude.thrust_N,
+                                         scale * output_.attitude.torque_D);
+  output_.rotor_speed_radps =
+      rotors.speed_radps.allFinite() ? rotors.speed_radps : Eigen::Vector4d::Zero();
+  return output_;
+}
+
+}  // namespace cbfnav::core

@@ -1,0 +1,7 @@
+target_sources(cbfnav_core PRIVATE
+  param_check.cc
+  vehicle_state.cc
+  adaptive_velocity_controller.cc
+  attitude_controller.cc
+  quad_x_mixer.cc
+  flight_controller.cc)

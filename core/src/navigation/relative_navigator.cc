@@ -1,0 +1,161 @@
+#include "cbfnav/core/navigation/relative_navigator.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "cbfnav/core/common/text.h"
+
+namespace cbfnav::core {
+namespace {
+
+double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+}  // namespace
+
+double HeadingOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+Eigen::Matrix3d YawRotation(double yaw_rad) {
+  return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+std::string RelativeNavigatorParams::Validate() const {
+  if (!(std::isfinite(heading_time_constant_s) && heading_time_constant_s >= 0.0)) {
+    return "heading_time_constant_s = " + FormatNumber(heading_time_constant_s) +
+           " must be finite and >= 0";
+  }
+  if (!(std::isfinite(max_innovation_m) && max_innovation_m >= 0.0)) {
+    return "max_innovation_m = " + FormatNumber(max_innovation_m) + " must be finite and >= 0";
+  }
+  return {};
+}
+
+RelativeNavigator::RelativeNavigator(const RelativeNavigatorParams& params) : params_(params) {
+  if (std::string why = params_.Validate(); !why.empty()) {
+    throw std::invalid_argument("navigation: " + why);
+  }
+}
+
+void RelativeNavigator::Reset() {
+  newest_ = -1;
+  size_ = 0;
+  latest_imu_ = InertialState{};
+  base_ = FrameTrack{};
+  target_ = FrameTrack{};
+  rejected_ = 0;
+}
+
+void RelativeNavigator::AddImu(const InertialState& imu_N) {
+  if (!imu_N.v_i.allFinite() || !imu_N.q_i_D.coeffs().allFinite() || !imu_N.omega_D.allFinite() ||
+      !std::isfinite(imu_N.stamp_s)) {
+    return;  // a broken sample must not poison the dead reckoning: the last good one stands
+  }
+  ImuRecord record;
+  record.stamp_s = imu_N.stamp_s;
+  record.q_N_D = imu_N.q_i_D.normalized();
+  if (size_ > 0) {
+    const ImuRecord& last = history_[newest_];
+    const double dt = imu_N.stamp_s - last.stamp_s;
+    if (dt < 0.0) return;
+    // Trapezoidal integration of the velocity: the dead-reckoned position in N.
+    record.s_N = last.s_N + 0.5 * dt * (latest_imu_.v_i + imu_N.v_i);
+  }
+  newest_ = (newest_ + 1) % kHistory;
+  history_[newest_] = record;
+  if (size_ < kHistory) ++size_;
+  latest_imu_ = imu_N;
+}
+
+const RelativeNavigator::ImuRecord& RelativeNavigator::RecordAt(double stamp_s) const {
+  // Newest first: latency is short, so the record is near the end.
+  for (int k = 0; k < size_; ++k) {
+    const ImuRecord& r = history_[(newest_ - k + kHistory) % kHistory];
+    if (r.stamp_s <= stamp_s) return r;
+  }
+  return history_[(newest_ - size_ + 1 + kHistory) % kHistory];  // older than the history
+}
+
+Eigen::Matrix3d RelativeNavigator::R_F_N(const FrameTrack& track) const {
+  return YawRotation(track.heading_rad);
+}
+
+bool RelativeNavigator::Update(FrameTrack* track, const FramePose& pose, double stamp_s) {
+  if (!pose.valid || !pose.p_D_F.allFinite() || !pose.q_D_F.coeffs().allFinite() ||
+      size_ == 0 || !std::isfinite(stamp_s)) {
+    return true;  // nothing to use; not an outlier
+  }
+  const ImuRecord& imu = RecordAt(stamp_s);
+  const Eigen::Matrix3d R_F_D = pose.q_D_F.normalized().conjugate().toRotationMatrix();
+  const Eigen::Vector3d p_F_D = pose.p_F_D();
+  const double measured_heading = HeadingOf(R_F_D * imu.q_N_D.toRotationMatrix().transpose());
+
+  if (track->seen && params_.max_innovation_m > 0.0) {
+    const Eigen::Vector3d predicted =
+        track->p_F_D_at_stamp + R_F_N(*track) * (imu.s_N - track->s_N_at_stamp);
+    if ((p_F_D - predicted).norm() > params_.max_innovation_m &&
+        ++track->consecutive_rejections < kReinitializeAfter) {
+      return false;
+    }
+    // Several disagreeing poses in a row: the track, not the markers, is wrong. Start over.
+    if (track->consecutive_rejections >= kReinitializeAfter) track->seen = false;
+  }
+  track->consecutive_rejections = 0;
+  if (!track->seen) {
+    track->heading_rad = measured_heading;
+  } else {
+    const double dt = std::max(0.0, stamp_s - track->stamp_s);
+    const double tau = params_.heading_time_constant_s;
+    const double gain = tau > 0.0 ? dt / (tau + dt) : 1.0;
+    track->heading_rad =
+        WrapAngle(track->heading_rad + gain * WrapAngle(measured_heading - track->heading_rad));
+  }
+  track->seen = true;
+  track->stamp_s = stamp_s;
+  track->p_F_D_at_stamp = p_F_D;
+  track->s_N_at_stamp = imu.s_N;
+  track->covariance = pose.covariance;
+  return true;
+}
+
+bool RelativeNavigator::AddPose(const RelativePoseMeasurement& m) {
+  bool accepted = true;
+  for (auto [track, pose] : {std::pair{&base_, &m.base}, std::pair{&target_, &m.target}}) {
+    if (!Update(track, *pose, m.stamp_s)) {
+      accepted = false;
+      ++rejected_;
+    }
+  }
+  return accepted;
+}
+
+const RelativeNavigator::FrameTrack& RelativeNavigator::Track(RobotFrame frame) const {
+  return frame == RobotFrame::kBase ? base_ : target_;
+}
+
+std::optional<StampedFramePose> RelativeNavigator::Frame(RobotFrame frame) const {
+  const FrameTrack& track = Track(frame);
+  if (!track.seen || size_ == 0) return std::nullopt;
+  const ImuRecord& now = history_[newest_];
+  const Eigen::Matrix3d R_F_N = this->R_F_N(track);
+  const Eigen::Vector3d p_F_D = track.p_F_D_at_stamp + R_F_N * (now.s_N - track.s_N_at_stamp);
+  const Eigen::Matrix3d R_D_F = (R_F_N * now.q_N_D.toRotationMatrix()).transpose();
+
+  StampedFramePose out;
+  out.stamp_s = track.stamp_s;
+  out.pose.valid = true;
+  out.pose.q_D_F = Eigen::Quaterniond(R_D_F);
+  out.pose.p_D_F = -R_D_F * p_F_D;
+  out.pose.covariance = track.covariance;
+  return out;
+}
+
+InertialState RelativeNavigator::StateIn(RobotFrame frame) const {
+  return ExpressIn(latest_imu_, Eigen::Quaterniond(R_F_N(Track(frame))));
+}
+
+std::optional<double> RelativeNavigator::HeadingOffset(RobotFrame frame) const {
+  const FrameTrack& track = Track(frame);
+  return track.seen ? std::optional<double>(track.heading_rad) : std::nullopt;
+}
+
+}  // namespace cbfnav::core

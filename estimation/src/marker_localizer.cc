@@ -1,0 +1,82 @@
+#include "cbfnav/estimation/marker_localizer.h"
+
+#include <chrono>
+#include <set>
+#include <stdexcept>
+
+namespace cbfnav::estimation {
+
+const LayoutPoseEstimate* LocalizationFrame::Find(const std::string& frame) const {
+  for (const LayoutPoseEstimate& e : layouts) {
+    if (e.frame == frame) return &e;
+  }
+  return nullptr;
+}
+
+core::RelativePoseMeasurement ToRelativePoseMeasurement(const LocalizationFrame& frame) {
+  core::RelativePoseMeasurement m;
+  m.stamp_s = frame.stamp_s;
+  if (const LayoutPoseEstimate* base = frame.Find("W")) m.base = base->ToFramePose();
+  if (const LayoutPoseEstimate* target = frame.Find("T")) m.target = target->ToFramePose();
+  return m;
+}
+
+MarkerLocalizer::MarkerLocalizer(CameraModel camera, std::vector<MarkerLayout> layouts,
+                                 const LocalizerOptions& options)
+    : camera_(std::move(camera)),
+      layouts_(std::move(layouts)),
+      options_(options),
+      detector_(options.detector) {
+  if (layouts_.empty()) throw std::invalid_argument("MarkerLocalizer: no marker layout given");
+  std::set<std::string> frames;
+  for (const MarkerLayout& layout : layouts_) {
+    if (!frames.insert(layout.frame).second) {
+      throw std::invalid_argument("MarkerLocalizer: two layouts locate frame '" + layout.frame +
+                                  "'");
+    }
+    if (!IsKnownDictionary(layout.dictionary)) {
+      throw std::invalid_argument("MarkerLocalizer: layout '" + layout.name +
+                                  "' has unknown dictionary '" + layout.dictionary + "'");
+    }
+  }
+}
+
+LocalizationFrame MarkerLocalizer::Localize(const cv::Mat& image, double stamp_s) const {
+  LocalizationFrame frame;
+  frame.stamp_s = stamp_s;
+  frame.image_error = CheckImage(image);
+  const CameraIntrinsics& k = camera_.intrinsics();
+  if (frame.image_error.empty() && (image.cols != k.width_px || image.rows != k.height_px)) {
+    frame.image_error = "image is " + std::to_string(image.cols) + "x" +
+                        std::to_string(image.rows) + " px but the camera is calibrated for " +
+                        std::to_string(k.width_px) + "x" + std::to_string(k.height_px);
+  }
+  if (!frame.image_error.empty()) {
+    for (const MarkerLayout& layout : layouts_) {
+      LayoutPoseEstimate e;
+      e.layout = layout.name;
+      e.frame = layout.frame;
+      e.status = PoseStatus::kInvalidImage;
+      frame.layouts.push_back(e);
+    }
+    return frame;
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  std::set<std::string> dictionaries;
+  for (const MarkerLayout& layout : layouts_) {
+    if (!dictionaries.insert(layout.dictionary).second) continue;
+    for (MarkerDetection& d : detector_.Detect(image, layout.dictionary)) {
+      frame.detections.push_back(std::move(d));
+    }
+  }
+  frame.detect_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+
+  for (const MarkerLayout& layout : layouts_) {
+    frame.layouts.push_back(EstimateLayoutPose(frame.detections, layout, camera_, options_.pose));
+  }
+  return frame;
+}
+
+}  // namespace cbfnav::estimation

@@ -1,0 +1,84 @@
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cbfnav/estimation/camera_model.h"
+#include "cbfnav/estimation/marker_layout.h"
+#include "cbfnav/estimation/marker_localizer.h"
+#include "cbfnav/sim/camera/marker_scene_renderer.h"
+#include "cbfnav/sim/plant/world.h"
+#include "cbfnav/sim/sensors/relative_pose_source.h"
+#include "cbfnav/sim/sensors/sample_clock.h"
+
+namespace cbfnav::sim {
+
+struct CameraSensingParams {
+  double rate_hz = 30.0;    ///< the paper's D455 runs at 30 FPS
+  /// From the exposure to the pose reaching the controller (transfer, detection, PnP, Ceres), s.
+  double latency_s = 0.05;
+  /// Exposure time for motion blur, s (0: no blur).
+  double exposure_s = 0.0;
+  estimation::CameraModel camera = estimation::CameraModel::D455Default();
+  estimation::MarkerLayout base_layout;    ///< frame "W"
+  estimation::MarkerLayout target_layout;  ///< frame "T"
+  CameraRenderOptions render;
+  estimation::LocalizerOptions localizer;
+
+  std::string Validate() const;
+};
+
+/// The marker-based relative pose of the real drone, in simulation: the synthetic camera renders
+/// what the D455 sees from the true pose, and the estimator (which gets only the image, the
+/// intrinsics and the layouts) turns it into the poses of W and T in D. Each measurement is
+/// stamped with its exposure time and delivered latency_s later.
+class CameraPoseSource final : public RelativePoseSource {
+ public:
+  /// At most this many frames can be in flight (taken, not yet delivered).
+  static constexpr int kCapacity = 16;
+
+  /// Called for every frame with the image and what the estimator made of it (for --save-frames).
+  using FrameObserver =
+      std::function<void(const cv::Mat& image, const estimation::LocalizationFrame& frame)>;
+
+  /// Throws std::invalid_argument for invalid params. `world` must outlive the source.
+  CameraPoseSource(const CameraSensingParams& params, const World& world);
+  ~CameraPoseSource() override;
+
+  std::optional<core::RelativePoseMeasurement> Poll(double t_s, const PlantState& truth) override;
+  void Reset() override;
+  std::string_view name() const override { return "camera"; }
+
+  void set_frame_observer(FrameObserver observer) { observer_ = std::move(observer); }
+  const estimation::MarkerLocalizer& localizer() const { return *localizer_; }
+
+  /// Wall time spent rendering and estimating, s (for the mission's timing report).
+  double render_time_s() const { return render_time_s_; }
+  double estimate_time_s() const { return estimate_time_s_; }
+  int frames() const { return frames_; }
+
+ private:
+  CameraSensingParams params_;
+  const World* world_;
+  std::unique_ptr<MarkerSceneRenderer> renderer_;
+  std::unique_ptr<estimation::MarkerLocalizer> localizer_;
+  SampleClock clock_;
+  std::array<core::RelativePoseMeasurement, kCapacity> in_flight_;
+  int head_ = 0;
+  int count_ = 0;
+  std::optional<Eigen::Isometry3d> last_T_W_D_;
+  double last_t_s_ = 0.0;
+  FrameObserver observer_;
+  double render_time_s_ = 0.0;
+  double estimate_time_s_ = 0.0;
+  int frames_ = 0;
+};
+
+/// The true body pose T_W^D of a plant state.
+Eigen::Isometry3d BodyPose(const PlantState& state);
+
+}  // namespace cbfnav::sim

@@ -1,0 +1,132 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cbfnav/core/autopilot/autopilot.h"
+#include "cbfnav/core/filters/safety_filter_registry.h"
+#include "cbfnav/sim/mission/camera_pose_source.h"
+#include "cbfnav/sim/plant/contact_model.h"
+#include "cbfnav/sim/sim_config.h"
+
+namespace cbfnav::sim {
+
+/// Where the controller's relative pose comes from.
+enum class Sensing {
+  kCamera,  ///< rendered images through ArUco detection, PnP and Ceres (the default)
+  kIdeal,   ///< the noisy relative-pose sensor
+};
+
+std::string_view ToString(Sensing sensing);
+
+/// One complete simulated mission: the world, the drone, its software and how it senses.
+struct MissionScenario {
+  std::string name = "mission";
+  SimConfig sim;                   ///< plant, world, wind, IMU and ideal pose sensor
+  core::AutopilotParams autopilot; ///< mission, controllers, navigation, loop rates
+  std::string filter = "cbf_qp";   ///< safety filter by name (core::KnownSafetyFilterNames)
+  core::SafetyFilterOptions filter_options;  ///< its backend and fallback
+  Sensing sensing = Sensing::kCamera;
+  CameraSensingParams camera;
+  Eigen::Vector2d start_xy_W_m = Eigen::Vector2d::Zero();  ///< resting on the base, m
+  double start_yaw_rad = 0.0;
+  double max_time_s = 300.0;       ///< a mission not landed by then has failed
+  double settle_after_landing_s = 1.0;  ///< keep simulating this long after motors off
+  std::uint64_t seed = 1;          ///< mixed into every random source (wind, IMU, sensors)
+
+  std::string Validate() const;
+};
+
+/// One row of trajectory.csv, logged at the position-loop rate.
+struct TrajectoryRow {
+  double t_s = 0.0;
+  core::MissionPhase phase = core::MissionPhase::kTakeOff;
+  Eigen::Vector3d p_W_D_true = Eigen::Vector3d::Zero();  ///< the drone in W, truth
+  Eigen::Vector3d p_T_D_true = Eigen::Vector3d::Zero();  ///< the drone in T, truth
+  Eigen::Vector3d p_D_W_true = Eigen::Vector3d::Zero();  ///< the base in D, truth
+  std::optional<Eigen::Vector3d> p_W_D_est;  ///< from the navigator, when the base was seen
+  std::optional<Eigen::Vector3d> p_T_D_est;  ///< when the target was seen
+  Eigen::Vector3d v_W_true = Eigen::Vector3d::Zero();
+  Eigen::Vector3d u_nom = Eigen::Vector3d::Zero();  ///< in the mission frame (D or T)
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();      ///< filtered, same frame
+  Eigen::Vector3d v_des_i = Eigen::Vector3d::Zero();
+  Eigen::Vector3d e_i = Eigen::Vector3d::Zero();    ///< velocity tracking error
+  std::optional<double> h_v, h_d;                   ///< as the filter saw them (estimates)
+  double h_v_true = 0.0, h_d_true = 0.0;            ///< of the true state
+  core::DescendingCbfParams dcbf;
+  double kappa_hat_N = 0.0, m_hat_kg = 0.0;
+  bool filtered = false;
+  core::FilterStatus filter_status = core::FilterStatus::kHold;
+  solvers::QpStatus qp_status = solvers::QpStatus::kNotSolved;
+  double solve_time_s = 0.0;
+  core::PoseLossResponse pose_loss = core::PoseLossResponse::kNone;
+  double wind_speed_mps = 0.0;
+};
+
+/// Order statistics of a sample, for the solver times.
+struct TimeStats {
+  double median_s = 0.0, p99_s = 0.0, max_s = 0.0;
+  int count = 0;
+};
+
+struct MissionResult {
+  std::string outcome;          ///< "landed", "landed_off_target", "crashed", "timeout"
+  bool landed = false;          ///< landed and at rest on the target's platform
+  std::optional<Touchdown> touchdown;  ///< the landing's first contact
+  double landing_error_m = 0.0; ///< horizontal distance from T's origin at touchdown
+  double touchdown_speed_mps = 0.0;
+  double mission_time_s = 0.0;  ///< until motors off (or the end of the run)
+  std::vector<core::PhaseSwitch> switches;
+  std::map<std::string, double> min_h_v;  ///< true h_v per phase (ascending, take-off)
+  std::map<std::string, double> min_h_d;  ///< true h_d per phase (approaching, landing)
+  std::map<std::string, double> phase_time_s;
+  /// Time per phase flown without a fresh pose (holding or climbing to reacquire), s.
+  std::map<std::string, double> pose_lost_s;
+  TimeStats solve_time;
+  std::map<std::string, int> filter_status_counts;
+  std::map<std::string, int> qp_status_counts;
+  int position_overruns = 0;
+  int poses_rejected = 0;
+  int camera_frames = 0;
+  double render_time_s = 0.0, estimate_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;  ///< simulated seconds per wall second
+  std::vector<TrajectoryRow> rows;
+};
+
+/// Progress of a running mission, for a progress line.
+struct MissionProgress {
+  double t_s = 0.0;
+  core::MissionPhase phase = core::MissionPhase::kTakeOff;
+  Eigen::Vector3d p_T_D_true = Eigen::Vector3d::Zero();
+};
+
+/// The closed loop: the plant at its RK4 rate with wind, the IMU and the pose source polled
+/// every plant step, the autopilot's attitude loop every step and its position loop at its rate.
+class MissionSimulation {
+ public:
+  /// Throws std::invalid_argument for an invalid scenario (the message names what is wrong).
+  explicit MissionSimulation(const MissionScenario& scenario);
+  ~MissionSimulation();
+
+  /// Flies the mission. `progress` is called about once per simulated second; `observer` (camera
+  /// sensing only) sees every rendered frame.
+  MissionResult Run(const std::function<void(const MissionProgress&)>& progress = {},
+                    CameraPoseSource::FrameObserver observer = {});
+
+  const MissionScenario& scenario() const { return scenario_; }
+
+ private:
+  MissionScenario scenario_;
+};
+
+/// A seed for random source `index` derived from the scenario's seed.
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t index);
+
+}  // namespace cbfnav::sim

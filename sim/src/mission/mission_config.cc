@@ -1,0 +1,161 @@
+#include "cbfnav/sim/mission/mission_config.h"
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "cbfnav/estimation/camera_model.h"
+#include "cbfnav/estimation/marker_layout.h"
+#include "../plant/yaml_fields.h"
+
+namespace cbfnav::sim {
+namespace {
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+std::string Resolve(const std::string& base_dir, const std::string& path) {
+  const std::filesystem::path p(path);
+  return p.is_absolute() ? path : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
+void ReadMission(YamlFields f, core::MissionParams* p) {
+  f.Number("takeoff_altitude_m", &p->takeoff_altitude_m);
+  f.Number("max_altitude_m", &p->max_altitude_m);
+  f.Vector("u_D_apriori_mps", p->u_D_apriori);
+  f.Vector("p_D_C_m", p->vcbf.p_D_C);
+  f.Degrees("theta_f_deg", &p->vcbf.theta_f_rad, 1.0, 179.0);
+  f.Number("alpha_v_per_s", &p->alpha_v);
+  f.Number("focus_altitude_m", &p->focus_altitude_m);
+  f.Number("landing_altitude_m", &p->landing_altitude_m);
+  f.Number("focus_radius_m", &p->focus_radius_m);
+  f.Degrees("heading_tolerance_deg", &p->heading_tolerance_rad, 0.01, 180.0);
+  f.Number("alpha_d_per_s", &p->alpha_d);
+  f.Vector("K_nominal_per_s", p->K_nominal);
+  f.Number("landing_region_tolerance_m", &p->landing_region_tolerance_m);
+  f.Number("touchdown_speed_mps", &p->touchdown_speed_mps);
+  f.Number("thrust_ramp_s", &p->thrust_ramp_s);
+  f.Number("land_detect_speed_mps", &p->land_detect_speed_mps);
+  f.Number("land_detect_time_s", &p->land_detect_time_s);
+  f.Vector("v_max_mps", p->v_max_mps);
+  f.Number("pose_timeout_s", &p->pose_timeout_s);
+  f.Number("climb_after_s", &p->climb_after_s);
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+void ReadController(YamlFields f, core::FlightControllerParams* p) {
+  std::string preset = "tuned";
+  f.OneOf("preset", &preset, {"paper", "tuned"});
+  *p = preset == "paper" ? core::FlightControllerParams::Paper()
+                         : core::FlightControllerParams::Tuned();
+  YamlFields velocity = f.Map("velocity");
+  velocity.Vector("K_v_Ns_per_m", p->velocity.K_v_Ns_per_m);
+  velocity.Number("eta_kappa_per_s", &p->velocity.eta_kappa_per_s);
+  velocity.Number("eta_m_per_s", &p->velocity.eta_m_per_s);
+  velocity.Number("kappa0_N", &p->velocity.kappa0_N);
+  velocity.Number("m0_kg", &p->velocity.m0_kg);
+  velocity.Number("gamma_d", &p->velocity.gamma_d);
+  velocity.RejectUnknownKeys();
+  velocity.Check(p->velocity.Validate());
+  YamlFields attitude = f.Map("attitude");
+  attitude.Vector("K_p_Nm_per_rad", p->attitude.K_p_Nm_per_rad);
+  attitude.Vector("K_d_Nms_per_rad", p->attitude.K_d_Nms_per_rad);
+  attitude.Vector("K_i_Nm_per_rad_s", p->attitude.K_i_Nm_per_rad_s);
+  attitude.RejectUnknownKeys();
+  attitude.Check(p->attitude.Validate());
+  f.RejectUnknownKeys();
+}
+
+void ReadAutopilot(YamlFields f, core::AutopilotParams* p) {
+  f.Number("position_rate_hz", &p->position_rate_hz);
+  double yaw_rate_deg_s = p->max_yaw_rate_radps / kRadPerDeg;
+  f.Number("max_yaw_rate_deg_s", &yaw_rate_deg_s);
+  p->max_yaw_rate_radps = yaw_rate_deg_s * kRadPerDeg;
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+void ReadNavigation(YamlFields f, core::RelativeNavigatorParams* p) {
+  f.Number("heading_time_constant_s", &p->heading_time_constant_s);
+  f.Number("max_innovation_m", &p->max_innovation_m);
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+void ReadFilter(YamlFields f, MissionScenario* s) {
+  f.String("name", &s->filter);
+  f.String("backend", &s->filter_options.backend);
+  f.String("fallback_backend", &s->filter_options.fallback_backend);
+  f.StringMap("backend_options", &s->filter_options.backend_options);
+  f.RejectUnknownKeys();
+}
+
+void ReadCamera(YamlFields f, const std::string& base_dir, CameraSensingParams* p) {
+  std::string intrinsics, base_layout, target_layout;
+  f.String("intrinsics", &intrinsics);
+  f.String("base_layout", &base_layout);
+  f.String("target_layout", &target_layout);
+  // The files report their own errors with their own names.
+  if (!intrinsics.empty()) p->camera = estimation::LoadCameraYaml(Resolve(base_dir, intrinsics));
+  if (!base_layout.empty()) p->base_layout = estimation::LoadLayoutYaml(Resolve(base_dir, base_layout));
+  if (!target_layout.empty()) {
+    p->target_layout = estimation::LoadLayoutYaml(Resolve(base_dir, target_layout));
+  }
+  f.Number("rate_hz", &p->rate_hz);
+  f.Number("latency_s", &p->latency_s);
+  f.Number("exposure_s", &p->exposure_s);
+  f.Number("noise_sigma_dn", &p->render.noise_sigma_dn);
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+}  // namespace
+
+MissionScenario ParseMissionScenario(const std::string& yaml_text, const std::string& source,
+                                     const std::string& base_dir) {
+  MissionScenario s;
+  s.sim = ParseSimConfig(yaml_text, source, /*ignore_other_sections=*/true);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ": not valid YAML: " + e.what());
+  }
+  YamlFields top(root, "", source);
+  for (const char* section : {"plant", "world", "wind", "imu", "pose_sensor"}) top.Map(section);
+  top.String("name", &s.name);
+  ReadMission(top.Map("mission"), &s.autopilot.mission);
+  ReadController(top.Map("controller"), &s.autopilot.flight);
+  ReadAutopilot(top.Map("autopilot"), &s.autopilot);
+  ReadNavigation(top.Map("navigation"), &s.autopilot.navigation);
+  ReadFilter(top.Map("filter"), &s);
+  std::string sensing = "camera";
+  top.OneOf("sensing", &sensing, {"camera", "ideal"});
+  s.sensing = sensing == "camera" ? Sensing::kCamera : Sensing::kIdeal;
+  ReadCamera(top.Map("camera"), base_dir, &s.camera);
+  YamlFields start = top.Map("start");
+  start.Vector("xy_W_m", s.start_xy_W_m);
+  start.Degrees("yaw_deg", &s.start_yaw_rad, -360.0, 360.0);
+  start.RejectUnknownKeys();
+  YamlFields run = top.Map("run");
+  run.Number("max_time_s", &s.max_time_s);
+  run.Number("settle_after_landing_s", &s.settle_after_landing_s);
+  run.Seed("seed", &s.seed);
+  run.RejectUnknownKeys();
+  top.RejectUnknownKeys();
+  top.Check(s.Validate());
+  return s;
+}
+
+MissionScenario LoadMissionScenario(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw std::invalid_argument(path + ": cannot open the mission config file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return ParseMissionScenario(text.str(), path,
+                              std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace cbfnav::sim

@@ -1,0 +1,248 @@
+#include "cbfnav/sim/mission/mission_simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+
+#include "cbfnav/core/barriers/descending_cbf.h"
+#include "cbfnav/core/barriers/visual_locking_cbf.h"
+#include "cbfnav/sim/plant/denormals.h"
+#include "cbfnav/sim/plant/quadrotor_plant.h"
+#include "cbfnav/sim/sensors/ideal_pose_sensor.h"
+#include "cbfnav/sim/sensors/imu_sensor.h"
+#include "cbfnav/sim/wind/dryden_wind.h"
+
+namespace cbfnav::sim {
+namespace {
+
+using core::MissionPhase;
+
+// Indices of the random sources, so that adding one never reshuffles the others.
+enum SeedIndex : std::uint64_t { kWindSeed = 1, kImuSeed, kPoseSensorSeed, kRenderSeed };
+
+TimeStats Stats(std::vector<double> samples) {
+  TimeStats stats;
+  stats.count = static_cast<int>(samples.size());
+  if (samples.empty()) return stats;
+  std::sort(samples.begin(), samples.end());
+  const auto at = [&](double q) {
+    return samples[static_cast<std::size_t>(q * static_cast<double>(samples.size() - 1) + 0.5)];
+  };
+  stats.median_s = at(0.5);
+  stats.p99_s = at(0.99);
+  stats.max_s = samples.back();
+  return stats;
+}
+
+void KeepMin(std::map<std::string, double>* mins, std::string_view phase, double value) {
+  const auto [it, inserted] = mins->try_emplace(std::string(phase), value);
+  if (!inserted) it->second = std::min(it->second, value);
+}
+
+std::unique_ptr<RelativePoseSource> MakePoseSource(const MissionScenario& s, const World& world) {
+  if (s.sensing == Sensing::kIdeal) {
+    IdealPoseSensorParams params = s.sim.pose_sensor;
+    params.seed = DeriveSeed(s.seed, kPoseSensorSeed);
+    return std::make_unique<IdealPoseSensor>(params, world);
+  }
+  CameraSensingParams params = s.camera;
+  params.render.seed = DeriveSeed(s.seed, kRenderSeed);
+  return std::make_unique<CameraPoseSource>(params, world);
+}
+
+}  // namespace
+
+std::string_view ToString(Sensing sensing) {
+  return sensing == Sensing::kCamera ? "camera" : "ideal";
+}
+
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t index) {
+  // splitmix64 of the pair: independent streams from one user-facing seed.
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + index * 0xBF58476D1CE4E5B9ull + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::string MissionScenario::Validate() const {
+  if (!(std::isfinite(max_time_s) && max_time_s > 0.0 && max_time_s <= 36000.0)) {
+    return "run.max_time_s = " + std::to_string(max_time_s) + " is outside (0, 36000]";
+  }
+  if (!start_xy_W_m.allFinite() || !std::isfinite(start_yaw_rad)) {
+    return "start: position and yaw must be finite";
+  }
+  if (std::string why = autopilot.Validate(); !why.empty()) return "autopilot." + why;
+  if (std::string why = autopilot.mission.Validate(); !why.empty()) return "mission." + why;
+  if (sensing == Sensing::kCamera) {
+    if (std::string why = camera.Validate(); !why.empty()) return "camera." + why;
+  }
+  return {};
+}
+
+MissionSimulation::MissionSimulation(const MissionScenario& scenario) : scenario_(scenario) {
+  if (std::string why = scenario_.Validate(); !why.empty()) {
+    throw std::invalid_argument(scenario_.name + ": " + why);
+  }
+}
+
+MissionSimulation::~MissionSimulation() = default;
+
+MissionResult MissionSimulation::Run(const std::function<void(const MissionProgress&)>& progress,
+                                     CameraPoseSource::FrameObserver observer) {
+  const MissionScenario& s = scenario_;
+  const ScopedFlushDenormals flush_denormals;
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  const World world(s.sim.world);
+  QuadrotorPlant plant(s.sim.plant, world);
+  WindParams wind_params = s.sim.wind;
+  wind_params.seed = DeriveSeed(s.seed, kWindSeed);
+  DrydenWind wind(wind_params, plant.dt_s());
+  ImuParams imu_params = s.sim.imu;
+  imu_params.seed = DeriveSeed(s.seed, kImuSeed);
+  ImuSensor imu(imu_params);
+  std::unique_ptr<RelativePoseSource> pose_source = MakePoseSource(s, world);
+  auto* camera = dynamic_cast<CameraPoseSource*>(pose_source.get());
+  if (camera != nullptr && observer) camera->set_frame_observer(std::move(observer));
+  core::Autopilot autopilot(s.autopilot, core::MakeSafetyFilter(s.filter, s.filter_options));
+  const core::VisualLockingCbf true_vcbf(s.autopilot.mission.vcbf);
+  core::DescendingCbf true_dcbf;
+
+  plant.Reset(plant.RestingState(s.start_xy_W_m.x(), s.start_xy_W_m.y(), 0.0, s.start_yaw_rad));
+
+  MissionResult result;
+  const double dt = plant.dt_s();
+  const auto steps_per_progress = static_cast<long>(std::llround(1.0 / dt));  // 1 s
+  result.rows.reserve(static_cast<std::size_t>(s.max_time_s *
+                                               s.autopilot.position_rate_hz) + 16);
+  std::vector<double> solve_times;
+  solve_times.reserve(result.rows.capacity());
+  std::optional<double> motors_off_s;
+  int touchdowns_before = 0;
+  long step = 0;
+
+  while (true) {
+    const double t = plant.time_s();
+    const PlantState& truth = plant.state();
+    if (const auto sample = imu.Poll(t, truth)) autopilot.OnImu(*sample);
+    if (const auto measurement = pose_source->Poll(t, truth)) autopilot.OnPose(*measurement);
+    const core::AutopilotOutput& out = autopilot.Step(t, dt);
+    const core::MissionCommand& command = autopilot.mission_command();
+
+    if (out.position_step) {
+      TrajectoryRow row;
+      row.t_s = t;
+      row.phase = command.phase;
+      row.p_W_D_true = truth.p_W_D;
+      row.p_T_D_true = world.ToTarget(truth.p_W_D);
+      row.p_D_W_true = -(truth.q_W_D.conjugate() * truth.p_W_D);
+      if (auto base = autopilot.navigator().Frame(core::RobotFrame::kBase)) {
+        row.p_W_D_est = base->pose.p_F_D();
+      }
+      if (auto target = autopilot.navigator().Frame(core::RobotFrame::kTarget)) {
+        row.p_T_D_est = target->pose.p_F_D();
+      }
+      row.v_W_true = truth.v_W;
+      row.u_nom = command.u_nom;
+      row.u = command.u;
+      row.v_des_i = out.v_des_i;
+      row.e_i = out.velocity.e_i;
+      row.h_v = command.h_v;
+      row.h_d = command.h_d;
+      row.h_v_true = true_vcbf.Evaluate(row.p_D_W_true).h;
+      true_dcbf.set_params(autopilot.mission().dcbf_params());
+      row.h_d_true = true_dcbf.Evaluate(row.p_T_D_true).h;
+      row.dcbf = autopilot.mission().dcbf_params();
+      row.kappa_hat_N = out.velocity.kappa_hat_N;
+      row.m_hat_kg = out.velocity.m_hat_kg;
+      row.filtered = command.filtered;
+      row.filter_status = command.filter.status;
+      row.qp_status = command.filter.qp_status;
+      row.solve_time_s = command.filter.solve_time_s;
+      row.pose_loss = command.pose_loss;
+      row.wind_speed_mps = wind.velocity_W().norm();
+
+      const std::string_view phase = core::ToString(command.phase);
+      result.phase_time_s[std::string(phase)] += 1.0 / s.autopilot.position_rate_hz;
+      if (command.pose_loss != core::PoseLossResponse::kNone) {
+        result.pose_lost_s[std::string(phase)] += 1.0 / s.autopilot.position_rate_hz;
+      }
+      if (command.phase == MissionPhase::kTakeOff || command.phase == MissionPhase::kAscending) {
+        KeepMin(&result.min_h_v, phase, row.h_v_true);
+      }
+      if (command.phase == MissionPhase::kApproaching || command.phase == MissionPhase::kLanding) {
+        KeepMin(&result.min_h_d, phase, row.h_d_true);
+      }
+      if (command.filtered) {
+        solve_times.push_back(row.solve_time_s);
+        ++result.filter_status_counts[std::string(core::ToString(row.filter_status))];
+        ++result.qp_status_counts[std::string(solvers::ToString(row.qp_status))];
+      }
+      result.rows.push_back(row);
+    }
+    if (progress && step % steps_per_progress == 0) {
+      progress({t, command.phase, world.ToTarget(truth.p_W_D)});
+    }
+
+    plant.Step(out.rotor_speed_radps, wind.Step());
+    ++step;
+
+    if (command.phase == MissionPhase::kLanded && !motors_off_s) motors_off_s = t;
+    // The landing's touchdown is the first contact once the mission descends to it (a take-off
+    // can bounce on the base too).
+    const bool landing = command.phase == MissionPhase::kTouchdown ||
+                         command.phase == MissionPhase::kLanded;
+    if (landing && !result.touchdown && plant.contact().touchdown_count() > touchdowns_before) {
+      result.touchdown = plant.contact().last_touchdown();
+    }
+    if (!landing) touchdowns_before = plant.contact().touchdown_count();
+    const bool on_ground = [&] {
+      for (int foot = 0; foot < 4; ++foot) {
+        if (plant.contact().foot_surface(foot) == Surface::kGround) return true;
+      }
+      return false;
+    }();
+    const Eigen::Vector3d z_D_W = plant.state().q_W_D * Eigen::Vector3d::UnitZ();
+    if (on_ground || z_D_W.z() < std::cos(80.0 * std::numbers::pi / 180.0)) {
+      result.outcome = on_ground ? "crashed" : "flipped";
+      break;
+    }
+    if (motors_off_s && plant.time_s() - *motors_off_s >= s.settle_after_landing_s) break;
+    if (plant.time_s() >= s.max_time_s) {
+      result.outcome = "timeout";
+      break;
+    }
+  }
+
+  result.mission_time_s = motors_off_s.value_or(plant.time_s());
+  if (result.touchdown) {
+    result.landing_error_m = result.touchdown->p_T_D.head<2>().norm();
+    result.touchdown_speed_mps = result.touchdown->vertical_speed_mps;
+  }
+  if (result.outcome.empty()) {
+    const bool on_target = result.touchdown &&
+                           result.touchdown->surface == Surface::kTargetPlatform &&
+                           plant.contact().feet_in_contact() > 0 &&
+                           autopilot.mission().phase() == MissionPhase::kLanded;
+    result.landed = on_target;
+    result.outcome = on_target ? "landed" : "landed_off_target";
+  }
+  result.switches = autopilot.mission().switches();
+  result.solve_time = Stats(std::move(solve_times));
+  result.position_overruns = autopilot.overruns();
+  result.poses_rejected = autopilot.navigator().rejected_count();
+  if (camera != nullptr) {
+    result.camera_frames = camera->frames();
+    result.render_time_s = camera->render_time_s();
+    result.estimate_time_s = camera->estimate_time_s();
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.real_time_factor = plant.time_s() / std::max(result.wall_time_s, 1e-9);
+  return result;
+}
+
+}  // namespace cbfnav::sim

@@ -1,0 +1,128 @@
+#include "cbfnav/sim/sim_config.h"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "yaml_fields.h"
+
+namespace cbfnav::sim {
+namespace {
+
+void ReadPlant(YamlFields f, QuadrotorParams* p) {
+  f.Number("mass_kg", &p->mass_kg);
+  f.Vector("inertia_kgm2", p->inertia_kgm2);
+  f.Number("arm_m", &p->arm_m);
+  f.Number("rate_hz", &p->rate_hz);
+  f.Bool("flush_denormals", &p->flush_denormals);
+  YamlFields rotor = f.Map("rotor");
+  rotor.Number("thrust_coefficient_N_per_radps2", &p->rotor.thrust_coefficient_N_per_radps2);
+  rotor.Number("torque_coefficient_Nm_per_radps2", &p->rotor.torque_coefficient_Nm_per_radps2);
+  rotor.Number("min_speed_radps", &p->rotor.min_speed_radps);
+  rotor.Number("max_speed_radps", &p->rotor.max_speed_radps);
+  rotor.Number("time_constant_up_s", &p->rotor.time_constant_up_s);
+  rotor.Number("time_constant_down_s", &p->rotor.time_constant_down_s);
+  rotor.RejectUnknownKeys();
+  YamlFields drag = f.Map("drag");
+  drag.Vector("linear_Ns_per_m", p->drag.linear_Ns_per_m);
+  drag.Vector("quadratic_Ns2_per_m2", p->drag.quadratic_Ns2_per_m2);
+  drag.Vector("rotational_Nms_per_rad", p->drag.rotational_Nms_per_rad);
+  drag.RejectUnknownKeys();
+  YamlFields gear = f.Map("gear");
+  gear.VectorList("feet_D_m", p->gear.feet_D.data(), static_cast<int>(p->gear.feet_D.size()));
+  gear.Number("stiffness_N_per_m", &p->gear.stiffness_N_per_m);
+  gear.Number("damping_Ns_per_m", &p->gear.damping_Ns_per_m);
+  gear.Number("tangential_stiffness_N_per_m", &p->gear.tangential_stiffness_N_per_m);
+  gear.Number("tangential_damping_Ns_per_m", &p->gear.tangential_damping_Ns_per_m);
+  gear.Number("friction_coefficient", &p->gear.friction_coefficient);
+  gear.RejectUnknownKeys();
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+void ReadPlatform(YamlFields f, PlatformParams* p) {
+  f.Vector("center_xy_m", p->center_xy_m);
+  f.Vector("size_xy_m", p->size_xy_m);
+  f.RejectUnknownKeys();
+}
+
+void ReadWorld(YamlFields f, WorldParams* p) {
+  f.Number("ground_depth_m", &p->ground_depth_m);
+  ReadPlatform(f.Map("base_platform"), &p->base_platform);
+  YamlFields target = f.Map("target");
+  target.Vector("p_W_T_m", p->p_W_T_m);
+  target.Degrees("yaw_deg", &p->target_yaw_rad, -360.0, 360.0);
+  target.RejectUnknownKeys();
+  ReadPlatform(f.Map("target_platform"), &p->target_platform);
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+void ReadWind(YamlFields f, WindParams* p) {
+  f.Number("mean_speed_mps", &p->mean_speed_mps);
+  f.Degrees("direction_deg", &p->direction_rad, -360.0, 360.0);
+  f.Bool("turbulence", &p->turbulence);
+  f.Number("w20_mps", &p->w20_mps);
+  f.Number("altitude_m", &p->altitude_m);
+  f.Number("min_airspeed_mps", &p->min_airspeed_mps);
+  f.Number("sample_rate_hz", &p->sample_rate_hz);
+  f.Seed("seed", &p->seed);
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+void ReadImu(YamlFields f, ImuParams* p) {
+  f.Number("rate_hz", &p->rate_hz);
+  f.Vector("velocity_noise_mps", p->velocity_noise_mps);
+  f.Vector("velocity_bias_mps", p->velocity_bias_mps);
+  f.Degrees("attitude_noise_deg", &p->attitude_noise_rad, 0.0, 90.0);
+  f.VectorDegrees("attitude_bias_deg", p->attitude_bias_rad);
+  f.Degrees("gyro_noise_dps", &p->gyro_noise_radps, 0.0, 1000.0);
+  f.VectorDegrees("gyro_bias_dps", p->gyro_bias_radps);
+  f.Seed("seed", &p->seed);
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+void ReadPoseSensor(YamlFields f, IdealPoseSensorParams* p) {
+  f.Number("rate_hz", &p->rate_hz);
+  f.Number("latency_s", &p->latency_s);
+  f.Number("position_noise_m", &p->position_noise_m);
+  f.Degrees("rotation_noise_deg", &p->rotation_noise_rad, 0.0, 90.0);
+  f.Degrees("visibility_half_angle_deg", &p->visibility_half_angle_rad, 0.0, 180.0);
+  f.Number("max_range_m", &p->max_range_m);
+  f.Seed("seed", &p->seed);
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
+}  // namespace
+
+SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source_name,
+                         bool ignore_other_sections) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source_name + ": not valid YAML: " + e.what());
+  }
+  SimConfig config;
+  YamlFields top(root, "", source_name);
+  ReadPlant(top.Map("plant"), &config.plant);
+  ReadWorld(top.Map("world"), &config.world);
+  ReadWind(top.Map("wind"), &config.wind);
+  ReadImu(top.Map("imu"), &config.imu);
+  ReadPoseSensor(top.Map("pose_sensor"), &config.pose_sensor);
+  if (!ignore_other_sections) top.RejectUnknownKeys();
+  return config;
+}
+
+SimConfig LoadSimConfig(const std::string& path, bool ignore_other_sections) {
+  std::ifstream file(path);
+  if (!file) throw std::invalid_argument(path + ": cannot open the sim config file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return ParseSimConfig(text.str(), path, ignore_other_sections);
+}
+
+}  // namespace cbfnav::sim

@@ -1,0 +1,50 @@
+#include "cbfnav/solvers/qp_solver_registry.h"
+
+#include <array>
+#include <stdexcept>
+
+#include "cbfnav/solvers/analytic_qp_solver.h"
+#include "cbfnav/solvers/ipopt_qp_solver.h"
+#include "cbfnav/solvers/nlopt_qp_solver.h"
+
+namespace cbfnav::solvers {
+namespace {
+
+struct Backend {
+  std::string_view id;
+  std::unique_ptr<QpSolver> (*make)(const SolverOptionMap& options);
+};
+
+// Each backend parses and validates its own options (throwing std::invalid_argument).
+template <typename Solver>
+std::unique_ptr<QpSolver> Make(const SolverOptionMap& options) {
+  return std::make_unique<Solver>(Solver::Options::FromMap(options));
+}
+
+// THE table of backends: adding one is its header and sources plus one line here.
+constexpr std::array kBackends = {
+    Backend{AnalyticQpSolver::kId, &Make<AnalyticQpSolver>},
+    Backend{IpoptQpSolver::kId, &Make<IpoptQpSolver>},
+    Backend{NloptQpSolver::kId, &Make<NloptQpSolver>},
+};
+
+}  // namespace
+
+std::vector<std::string> KnownQpSolverIds() {
+  std::vector<std::string> ids;
+  for (const Backend& backend : kBackends) ids.emplace_back(backend.id);
+  return ids;
+}
+
+std::unique_ptr<QpSolver> MakeQpSolver(std::string_view id, const SolverOptionMap& options) {
+  for (const Backend& backend : kBackends) {
+    if (backend.id == id) return backend.make(options);
+  }
+  std::string known;
+  for (const Backend& backend : kBackends) {
+    known += (known.empty() ? "" : ", ") + std::string(backend.id);
+  }
+  throw std::invalid_argument("unknown QP backend '" + std::string(id) + "'; known: " + known);
+}
+
+}  // namespace cbfnav::solvers

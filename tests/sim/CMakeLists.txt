@@ -1,0 +1,9 @@
+# Tests of cbfnav_sim: the plant's physics, contact, wind, sensors, config, and the closed loop
+# with the controllers of cbfnav_core.
+foreach(name plant_physics_test contact_test wind_test sensors_test sim_config_test
+             attitude_loop_test closed_loop_test)
+  cbfnav_add_test(${name} SOURCES ${name}.cc LIBS cbfnav::sim)
+endforeach()
+# End-to-end missions of the paper's settings (issue 5).
+cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::sim TIMEOUT 600)
+target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,100 @@
+// End-to-end flights of the paper's two settings in 5 m/s of wind with turbulence, sized for CI:
+// every backend lands within the paper's 0.02 m, the backends' trajectories agree, the switches
+// follow the phase machine, and without the barriers the base leaves the view.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cbfnav/sim/mission/mission_config.h"
+
+namespace cbfnav::sim {
+namespace {
+
+using core::MissionPhase;
+
+MissionScenario Setting(const std::string& name, Sensing sensing, const std::string& backend) {
+  MissionScenario s = LoadMissionScenario(std::string(CBFNAV_SOURCE_DIR) + "/configs/" + name +
+                                          ".yaml");
+  s.sensing = sensing;
+  s.filter_options.backend = backend;
+  s.filter_options.fallback_backend.clear();  // a failing backend must show, not be covered
+  return s;
+}
+
+void ExpectLandedLikeThePaper(const MissionResult& r) {
+  EXPECT_EQ(r.outcome, "landed");
+  ASSERT_TRUE(r.touchdown.has_value());
+  EXPECT_LE(r.landing_error_m, 0.02);  // the paper's landing platform tolerance
+  EXPECT_LT(r.touchdown_speed_mps, 0.3);
+  // take-off -> ascending -> approaching -> landing -> touchdown -> landed, in that order
+  const MissionPhase expected[] = {MissionPhase::kAscending, MissionPhase::kApproaching,
+                                   MissionPhase::kLanding, MissionPhase::kTouchdown,
+                                   MissionPhase::kLanded};
+  ASSERT_EQ(r.switches.size(), std::size(expected));
+  for (std::size_t i = 0; i < r.switches.size(); ++i) EXPECT_EQ(r.switches[i].to, expected[i]);
+  // The approach switch sets K3 = the focus altitude, the landing switch the landing altitude.
+  EXPECT_EQ(r.switches[1].dcbf.K3, 1.75);
+  EXPECT_EQ(r.switches[2].dcbf.K3, 0.35);
+  // eq. (K1_K2) at the switching state
+  EXPECT_NEAR(r.switches[2].dcbf.K1, 1.0 / std::max(r.switches[2].p_T_D.head<2>().squaredNorm(),
+                                                    core::kMinSwitchingSquaredDistance_m2),
+              1e-6 * r.switches[2].dcbf.K1);
+}
+
+class IdealSensingFlight : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(IdealSensingFlight, EveryBackendLandsAndTheTrajectoriesAgree) {
+  const MissionResult analytic =
+      MissionSimulation(Setting(GetParam(), Sensing::kIdeal, "analytic")).Run();
+  ExpectLandedLikeThePaper(analytic);
+  for (const std::string backend : {"nlopt", "ipopt"}) {
+    const MissionResult r = MissionSimulation(Setting(GetParam(), Sensing::kIdeal, backend)).Run();
+    SCOPED_TRACE(backend);
+    ExpectLandedLikeThePaper(r);
+    EXPECT_EQ(r.filter_status_counts.count("hold"), 0u);
+    // Same seed, same world: the trajectories differ only by the solvers' tolerances.
+    const std::size_t n = std::min(r.rows.size(), analytic.rows.size());
+    double worst_m = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      worst_m = std::max(worst_m, (r.rows[k].p_W_D_true - analytic.rows[k].p_W_D_true).norm());
+    }
+    EXPECT_LT(worst_m, 1e-4);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperSettings, IdealSensingFlight,
+                         ::testing::Values("setting1", "setting2"));
+
+TEST(CameraSensingFlight, Setting1LandsOnTheMarkersAlone) {
+  const MissionResult r = MissionSimulation(Setting("setting1", Sensing::kCamera, "analytic")).Run();
+  ExpectLandedLikeThePaper(r);
+  EXPECT_GT(r.camera_frames, 300);
+}
+
+TEST(PassthroughFlight, WithoutTheBarriersTheBaseLeavesTheView) {
+  // GIVEN setting 1 with the target 1.8 m out (still within the proximity assumption: both robots
+  // are in view from about 1.8 m up), so that the ascent is long, in calm air
+  MissionScenario s = Setting("setting1", Sensing::kIdeal, "analytic");
+  s.sim.world.p_W_T_m.x() = 1.8;
+  s.sim.wind.mean_speed_mps = 0.0;
+  s.sim.wind.turbulence = false;
+  const MissionResult filtered = MissionSimulation(s).Run();
+  s.filter = "passthrough";
+  const MissionResult unfiltered = MissionSimulation(s).Run();
+  // THEN with the VCBF the base stays in view while ascending (a few dropped frames when the
+  // drone tilts to brake at the cone's edge); without it the drone flies out at the box speed,
+  // the base leaves the view for seconds (the mission has to hold and climb to find it again)
+  // and h_v goes further below the cone.
+  ExpectLandedLikeThePaper(filtered);
+  ExpectLandedLikeThePaper(unfiltered);  // thanks to the pose-loss policy, not to the barrier
+  const auto lost = [](const MissionResult& r) {
+    return r.pose_lost_s.count("ascending") ? r.pose_lost_s.at("ascending") : 0.0;
+  };
+  EXPECT_LT(lost(filtered), 0.5);
+  EXPECT_GT(lost(unfiltered), 2.0);
+  EXPECT_LT(unfiltered.min_h_v.at("ascending"), filtered.min_h_v.at("ascending") - 0.05);
+}
+
+}  // namespace
+}  // namespace cbfnav::sim

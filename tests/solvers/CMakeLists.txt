@@ -1,0 +1,14 @@
+# Tests of cbfnav_solvers: known answers, seeded properties (KKT, agreement with analytic),
+# bad input, registry and options. One binary; every backend runs through the same tests.
+cbfnav_add_test(solvers_test
+  SOURCES
+    analytic_qp_solver_test.cc
+    backend_configs.cc
+    bad_input_test.cc
+    known_answer_test.cc
+    known_answers.cc
+    property_test.cc
+    qp_test_support.cc
+    registry_options_test.cc
+  LIBS cbfnav::solvers
+  LABELS solvers)

@@ -1,0 +1,127 @@
+// Seeded random problems: every backend's answer is a KKT point (checked independently, in
+// qp_test_support.cc) and agrees with analytic's within 1e-6.
+
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "backend_configs.h"
+#include "cbfnav/solvers/analytic_qp_solver.h"
+#include "cbfnav/solvers/qp_solver_registry.h"
+#include "qp_test_support.h"
+
+namespace cbfnav::solvers::testing {
+namespace {
+
+constexpr double kAgreement = 1e-6;
+
+// Ipopt takes about 2 ms per solve here, so it sees fewer problems to keep the binary fast.
+int PaperProblemCount(const std::string& id) { return id == "ipopt" ? 1000 : 10000; }
+int GeneralProblemCount(const std::string& id) { return id == "ipopt" ? 500 : 10000; }
+
+struct Tally {
+  int solved = 0;
+  int active = 0;   // clip(u_nom) broke the row, so the answer moved
+  int relaxed = 0;  // b exactly at the box's sup
+  int infeasible = 0;
+  int failures = 0;
+  std::ostringstream first_failures;
+
+  void Fail(int index, const QpProblem& p, const std::string& what) {
+    if (++failures > 5) return;
+    first_failures.precision(17);
+    first_failures << "problem " << index << ": " << what << "\n  u_nom = " << p.u_nom.transpose()
+                   << "\n  A = " << p.A << "\n  b = " << p.b.transpose()
+                   << "\n  lo = " << p.lo.transpose() << "\n  hi = " << p.hi.transpose() << "\n";
+  }
+};
+
+class PropertyTest : public ::testing::TestWithParam<BackendConfig> {
+ protected:
+  // Solves `problem` with the backend under test and checks it against analytic and KKT.
+  void Check(int index, const QpProblem& problem, Tally* tally) {
+    const QpResult& expected = reference_.Solve(problem);
+    solver_->Solve(problem, &result_);
+    if (expected.status == QpStatus::kInfeasible) {
+      ++tally->infeasible;
+      if (result_.status != QpStatus::kInfeasible) {
+        tally->Fail(index, problem,
+                    "expected infeasible, got " + std::string(ToString(result_.status)));
+      }
+      return;
+    }
+    if (expected.status != QpStatus::kSolved) {
+      tally->Fail(index, problem, "analytic: " + expected.message);
+      return;
+    }
+    if (result_.status != QpStatus::kSolved) {
+      tally->Fail(index, problem, std::string(ToString(result_.status)) + ": " + result_.message);
+      return;
+    }
+    ++tally->solved;
+    const Eigen::VectorXd clipped = problem.u_nom.cwiseMax(problem.lo).cwiseMin(problem.hi);
+    tally->active += (expected.u - clipped).cwiseAbs().maxCoeff() > 1e-9;
+    if (const std::string why = CheckKkt(problem, result_.u); !why.empty()) {
+      tally->Fail(index, problem, "KKT: " + why);
+    }
+    const double gap = (result_.u - expected.u).cwiseAbs().maxCoeff();
+    if (gap > kAgreement) {
+      std::ostringstream what;
+      what << "differs from analytic by " << gap << ": " << result_.u.transpose() << " vs "
+           << expected.u.transpose();
+      tally->Fail(index, problem, what.str());
+    }
+  }
+
+  AnalyticQpSolver reference_;
+  std::unique_ptr<QpSolver> solver_ = MakeQpSolver(GetParam().id, GetParam().options);
+  QpResult result_;
+};
+
+TEST_P(PropertyTest, PaperShapedProblems) {
+  std::mt19937_64 rng(20240513);
+  const int count = PaperProblemCount(GetParam().id);
+  Tally tally;
+  for (int k = 0; k < count; ++k) {
+    const QpProblem problem = RandomPaperProblem(&rng);
+    double sup = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      const double a = problem.A(0, j);
+      sup += a > 0.0 ? a * problem.hi[j] : a * problem.lo[j];
+    }
+    tally.relaxed += problem.b[0] == sup;
+    Check(k, problem, &tally);
+  }
+  EXPECT_EQ(tally.failures, 0) << tally.first_failures.str();
+  // The mix the generator promises, so that the checks above are not vacuous.
+  EXPECT_GT(tally.active, count / 5);
+  EXPECT_GT(tally.solved - tally.active, count / 10);
+  EXPECT_GT(tally.relaxed, count / 50);
+  EXPECT_GT(tally.infeasible, count / 50);
+  RecordProperty("problems", count);
+}
+
+TEST_P(PropertyTest, GeneralProblems) {
+  std::mt19937_64 rng(77);
+  const int count = GeneralProblemCount(GetParam().id);
+  Tally tally;
+  int multi_row = 0;
+  for (int k = 0; k < count; ++k) {
+    const QpProblem problem = RandomGeneralProblem(&rng);
+    multi_row += problem.num_rows() > 1;
+    Check(k, problem, &tally);
+  }
+  EXPECT_EQ(tally.failures, 0) << tally.first_failures.str();
+  EXPECT_EQ(tally.infeasible, 0);  // feasible by construction
+  EXPECT_GT(tally.active, count / 3);
+  EXPECT_GT(multi_row, count / 3);
+  RecordProperty("problems", count);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryBackend, PropertyTest, ::testing::ValuesIn(DefaultBackends()),
+                         [](const auto& info) { return info.param.label; });
+
+}  // namespace
+}  // namespace cbfnav::solvers::testing
