@@ -7,3 +7,7 @@ cbfnav_add_benchmark(estimation_benchmark SOURCES estimation_benchmark.cc
                      SMOKE_ARGS "--benchmark_filter=BM_(Render/0|Detect/0/0|BaseArrayPose/1|Localize/0/0)")
 target_compile_definitions(estimation_benchmark PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cbfnav_add_benchmark(closed_loop_benchmark SOURCES closed_loop_benchmark.cc LIBS cbfnav::sim)
+# Whole missions per backend and sensing mode, as a multiple of real time (issue 5).
+cbfnav_add_benchmark(mission_benchmark SOURCES mission_benchmark.cc LIBS cbfnav::sim
+                     SMOKE_ARGS "--benchmark_filter=BM_Mission/0/0")
+target_compile_definitions(mission_benchmark PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -24,7 +24,11 @@ std::string ShellQuote(const std::string& s) {
 // Runs the figure script (Python, matplotlib) on the output folder; 0 when it succeeded.
 int MakeFigures(const std::string& out_dir, bool quiet) {
   const std::string script = std::string(CBFNAV_SOURCE_DIR) + "/scripts/plot_mission.py";
-  const std::string command = "python3 " + ShellQuote(script) + " " + ShellQuote(out_dir);
+  // Debian's interpreter, which has Debian's python3-matplotlib, even when another python3 comes
+  // first on the PATH.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " " + ShellQuote(script) + " " + ShellQuote(out_dir);
   const int status = std::system(command.c_str());
   if (status != 0) {
     std::cerr << "cbfnav fly: the figure script failed (" << command << ")\n";

@@ -235,6 +235,8 @@ MarkerDetector::MarkerDetector(const DetectorOptions& options)
 }
 
 MarkerDetector::~MarkerDetector() = default;
+MarkerDetector::MarkerDetector(MarkerDetector&&) noexcept = default;
+MarkerDetector& MarkerDetector::operator=(MarkerDetector&&) noexcept = default;
 
 std::vector<MarkerDetection> MarkerDetector::Detect(const cv::Mat& image,
                                                     const std::string& dictionary) const {

@@ -98,6 +98,13 @@ TEST(BadInput, MarkerCutByTheImageBorderGivesNoPose) {
   EXPECT_GT(rejected, 5);
 }
 
+TEST(BadInput, MovedLocalizerStillWorks) {
+  MarkerLocalizer a = Localizer();
+  const MarkerLocalizer b = std::move(a);
+  EXPECT_EQ(b.Localize(cv::Mat()).layouts[0].status, PoseStatus::kInvalidImage);
+  EXPECT_EQ(b.layouts().size(), 2u);
+}
+
 TEST(BadInput, LocalizerRefusesAmbiguousSetup) {
   EXPECT_THROW(MarkerLocalizer(testing::DefaultCamera(), {}), std::invalid_argument);
   EXPECT_THROW(

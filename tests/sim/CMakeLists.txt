@@ -7,3 +7,5 @@ endforeach()
 # End-to-end missions of the paper's settings (issue 5).
 cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::sim TIMEOUT 600)
 target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cbfnav_add_test(mission_config_test SOURCES mission_config_test.cc LIBS cbfnav::sim)
+target_compile_definitions(mission_config_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

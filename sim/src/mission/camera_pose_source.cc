@@ -25,6 +25,9 @@ std::string CameraSensingParams::Validate() const {
   if (!(std::isfinite(exposure_s) && exposure_s >= 0.0 && exposure_s < 1.0 / rate_hz)) {
     return "exposure_s = " + std::to_string(exposure_s) + " must be in [0, 1/rate_hz)";
   }
+  if (base_layout.markers.empty() || target_layout.markers.empty()) {
+    return "base_layout and target_layout: both marker layout files must be given";
+  }
   if (base_layout.frame != "W") return "base_layout.frame must be W, not '" + base_layout.frame + "'";
   if (target_layout.frame != "T") {
     return "target_layout.frame must be T, not '" + target_layout.frame + "'";

@@ -97,18 +97,25 @@ void ReadCamera(YamlFields f, const std::string& base_dir, CameraSensingParams* 
   f.String("intrinsics", &intrinsics);
   f.String("base_layout", &base_layout);
   f.String("target_layout", &target_layout);
-  // The files report their own errors with their own names.
-  if (!intrinsics.empty()) p->camera = estimation::LoadCameraYaml(Resolve(base_dir, intrinsics));
-  if (!base_layout.empty()) p->base_layout = estimation::LoadLayoutYaml(Resolve(base_dir, base_layout));
-  if (!target_layout.empty()) {
-    p->target_layout = estimation::LoadLayoutYaml(Resolve(base_dir, target_layout));
-  }
+  // The files report their own errors with their own names; this adds which key named them.
+  const auto load = [&](const char* key, const std::string& path, auto loader, auto* out) {
+    if (path.empty()) return;
+    try {
+      *out = loader(Resolve(base_dir, path));
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(std::string("camera.") + key + ": " + e.what());
+    }
+  };
+  const auto camera = [](const std::string& file) { return estimation::LoadCameraYaml(file); };
+  const auto layout = [](const std::string& file) { return estimation::LoadLayoutYaml(file); };
+  load("intrinsics", intrinsics, camera, &p->camera);
+  load("base_layout", base_layout, layout, &p->base_layout);
+  load("target_layout", target_layout, layout, &p->target_layout);
   f.Number("rate_hz", &p->rate_hz);
   f.Number("latency_s", &p->latency_s);
   f.Number("exposure_s", &p->exposure_s);
   f.Number("noise_sigma_dn", &p->render.noise_sigma_dn);
   f.RejectUnknownKeys();
-  f.Check(p->Validate());
 }
 
 }  // namespace

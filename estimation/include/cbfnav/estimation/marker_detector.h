@@ -72,6 +72,8 @@ class MarkerDetector {
   ~MarkerDetector();
   MarkerDetector(const MarkerDetector&) = delete;
   MarkerDetector& operator=(const MarkerDetector&) = delete;
+  MarkerDetector(MarkerDetector&&) noexcept;
+  MarkerDetector& operator=(MarkerDetector&&) noexcept;
 
   /// Markers of `dictionary` in an 8-bit grey image (a CV_8UC3 BGR image is converted).
   /// The image must be non-empty 8-bit with 1 or 3 channels (see CheckImage).
