@@ -163,10 +163,13 @@ TEST_F(MissionTest, ApproachingNeedsBothTheFocusBallAndTheHeading) {
   // GIVEN aligned but 0.15 m from the focus point: stays approaching
   EXPECT_EQ(mission_.Step(InTarget(1.1, {0.15, 0.0, -1.75}, 0.0)).phase,
             MissionPhase::kApproaching);
-  // WHEN both hold THEN landing, with the DCBF re-parameterized for the 0.35 m landing altitude
+  // WHEN both hold THEN landing, with the DCBF re-parameterized for the 0.35 m landing altitude;
+  // 5 cm from the axis is inside the 0.2 m minimum ring, so K1 = 1 / 0.2^2 (not 1 / 0.05^2)
   const MissionCommand& c = mission_.Step(InTarget(1.2, {0.05, 0.0, -1.8}, -3.0 * kDeg));
   EXPECT_EQ(c.phase, MissionPhase::kLanding);
-  EXPECT_NEAR(mission_.dcbf_params().K1, 1.0 / 0.0025, 1e-6);
+  EXPECT_NEAR(mission_.dcbf_params().K1, 25.0, 1e-9);
+  ASSERT_TRUE(c.h_d.has_value());
+  EXPECT_GT(*c.h_d, 0.0);  // inside the ring: strictly safe at the switch
   EXPECT_NEAR(mission_.dcbf_params().K2, -std::numbers::e * (-1.8 + 0.35), 1e-9);
   EXPECT_EQ(mission_.dcbf_params().K3, 0.35);
 }
@@ -232,6 +235,28 @@ TEST_F(MissionTest, TouchdownDescendsDetectsContactAndRampsTheThrustDown) {
   const MissionCommand& landed = mission_.Step(obs);
   EXPECT_EQ(landed.phase, MissionPhase::kLanded);
   EXPECT_EQ(landed.thrust_scale, 0.0);
+}
+
+TEST_F(MissionTest, LandingAbortsWhenTheDroneLeavesTheFunnel) {
+  GoTo(MissionPhase::kLanding);  // the ring radius is the 0.2 m floor: K1 = 25
+  // GIVEN inside 1.25 ring radii (0.25 m): still landing
+  EXPECT_EQ(mission_.Step(InTarget(1.0, {0.24, 0.0, -1.0})).phase, MissionPhase::kLanding);
+  // WHEN blown out to 0.26 m, where the DCBF pushes away from the axis
+  // THEN back to approaching, to re-centre at the focus altitude
+  EXPECT_EQ(mission_.Step(InTarget(1.1, {0.0, 0.26, -1.0})).phase, MissionPhase::kApproaching);
+  EXPECT_EQ(mission_.dcbf_params().K3, 1.75);
+}
+
+TEST_F(MissionTest, TouchdownCentresBeforeItDescends) {
+  GoTo(MissionPhase::kLanding);
+  // Reaching the landing region 3 cm off the axis: hold the altitude and move over the target
+  const MissionCommand& off = mission_.Step(InTarget(1.0, {0.03, 0.0, -0.36}));
+  EXPECT_EQ(off.phase, MissionPhase::kTouchdown);
+  EXPECT_EQ(off.u.z(), 0.0);
+  EXPECT_LT(off.u.x(), 0.0);
+  // within 1 cm: descend, and keep descending even if a gust pushes it out again
+  EXPECT_GT(mission_.Step(InTarget(1.1, {0.005, 0.0, -0.36})).u.z(), 0.0);
+  EXPECT_GT(mission_.Step(InTarget(1.2, {0.03, 0.0, -0.34})).u.z(), 0.0);
 }
 
 TEST_F(MissionTest, HoveringBeforeTheDescentIsNotContact) {
@@ -315,7 +340,7 @@ TEST(NextPhase, WalksAllGuardCombinations) {
                                  MissionPhase::kTouchdown,   MissionPhase::kLanded};
   int visited = 0;
   for (MissionPhase phase : phases) {
-    for (int bits = 0; bits < (1 << 7); ++bits) {
+    for (int bits = 0; bits < (1 << 8); ++bits) {
       MissionGuardValues g;
       g.takeoff_altitude_m = 1.0;
       g.base_fresh = bits & 1;
@@ -325,6 +350,7 @@ TEST(NextPhase, WalksAllGuardCombinations) {
       g.in_landing_region = bits & 16;
       g.thrust_ramp_done = bits & 32;
       g.altitude_over_base_m = (bits & 64) ? 1.2 : 0.8;
+      g.outside_landing_funnel = bits & 128;
       const MissionPhase next = NextPhase(phase, g);
       ++visited;
       switch (phase) {
@@ -339,7 +365,9 @@ TEST(NextPhase, WalksAllGuardCombinations) {
                     g.target_fresh && g.in_focus_region && g.heading_aligned);
           break;
         case MissionPhase::kLanding:
-          if (!g.target_fresh) EXPECT_EQ(next, MissionPhase::kApproaching);
+          if (!g.target_fresh || g.outside_landing_funnel) {
+            EXPECT_EQ(next, MissionPhase::kApproaching);
+          }
           else EXPECT_EQ(next == MissionPhase::kTouchdown, g.in_landing_region);
           break;
         case MissionPhase::kTouchdown:
@@ -354,7 +382,7 @@ TEST(NextPhase, WalksAllGuardCombinations) {
                   (phase == MissionPhase::kLanding && next == MissionPhase::kApproaching));
     }
   }
-  EXPECT_EQ(visited, 6 * 128);
+  EXPECT_EQ(visited, 6 * 256);
 }
 
 }  // namespace

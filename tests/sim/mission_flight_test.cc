@@ -2,6 +2,7 @@
 // every backend lands within the paper's 0.02 m, the backends' trajectories agree, the switches
 // follow the phase machine, and without the barriers the base leaves the view.
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -36,10 +37,12 @@ void ExpectLandedLikeThePaper(const MissionResult& r) {
   // The approach switch sets K3 = the focus altitude, the landing switch the landing altitude.
   EXPECT_EQ(r.switches[1].dcbf.K3, 1.75);
   EXPECT_EQ(r.switches[2].dcbf.K3, 0.35);
-  // eq. (K1_K2) at the switching state
-  EXPECT_NEAR(r.switches[2].dcbf.K1, 1.0 / std::max(r.switches[2].p_T_D.head<2>().squaredNorm(),
-                                                    core::kMinSwitchingSquaredDistance_m2),
+  // eq. (K1_K2) at the switching state, with the landing funnel's minimum ring radius
+  const double r_min = 0.2;  // mission.min_funnel_radius_m
+  EXPECT_NEAR(r.switches[2].dcbf.K1,
+              1.0 / std::max(r.switches[2].p_T_D.head<2>().squaredNorm(), r_min * r_min),
               1e-6 * r.switches[2].dcbf.K1);
+  EXPECT_NEAR(r.switches[2].dcbf.K2, -std::numbers::e * (r.switches[2].p_T_D.z() + 0.35), 1e-9);
 }
 
 class IdealSensingFlight : public ::testing::TestWithParam<std::string> {};
@@ -53,13 +56,20 @@ TEST_P(IdealSensingFlight, EveryBackendLandsAndTheTrajectoriesAgree) {
     SCOPED_TRACE(backend);
     ExpectLandedLikeThePaper(r);
     EXPECT_EQ(r.filter_status_counts.count("hold"), 0u);
-    // Same seed, same world: the trajectories differ only by the solvers' tolerances.
+    // Same seed, same world: in the air the trajectories differ only by the solvers' tolerances.
+    // From touchdown on, contact and the land detector's thresholds make micrometres into
+    // different step counts, so only where the drone lands is compared there.
     const std::size_t n = std::min(r.rows.size(), analytic.rows.size());
     double worst_m = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
+      if (r.rows[k].phase >= MissionPhase::kTouchdown ||
+          analytic.rows[k].phase >= MissionPhase::kTouchdown) {
+        break;
+      }
       worst_m = std::max(worst_m, (r.rows[k].p_W_D_true - analytic.rows[k].p_W_D_true).norm());
     }
     EXPECT_LT(worst_m, 1e-4);
+    EXPECT_NEAR(r.landing_error_m, analytic.landing_error_m, 0.005);
   }
 }
 

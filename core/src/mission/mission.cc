@@ -35,7 +35,8 @@ MissionPhase NextPhase(MissionPhase phase, const MissionGuardValues& g) {
       return g.target_fresh && g.in_focus_region && g.heading_aligned ? MissionPhase::kLanding
                                                                        : phase;
     case MissionPhase::kLanding:
-      if (!g.target_fresh) return MissionPhase::kApproaching;  // abort to the focus region
+      // Abort to the focus region when the target is lost or the drone left the funnel.
+      if (!g.target_fresh || g.outside_landing_funnel) return MissionPhase::kApproaching;
       return g.in_landing_region ? MissionPhase::kTouchdown : phase;
     case MissionPhase::kTouchdown:
       return g.thrust_ramp_done ? MissionPhase::kLanded : phase;
@@ -79,6 +80,9 @@ MissionGuardValues Mission::EvaluateGuards(const MissionObservation& obs) {
     g.heading_aligned = std::abs(YawOfBodyIn(obs.target->pose)) < params_.heading_tolerance_rad;
     g.in_landing_region =
         p_T_D.z() >= -(params_.landing_altitude_m + params_.landing_region_tolerance_m);
+    const double K1 = dcbf_.params().K1;
+    g.outside_landing_funnel = phase_ == MissionPhase::kLanding && K1 > 0.0 &&
+                               p_T_D.head<2>().norm() > params_.funnel_abort_ratio / std::sqrt(K1);
   }
   g.thrust_ramp_done =
       contact_since_s_.has_value() && obs.t_s - *contact_since_s_ >= params_.thrust_ramp_s;
@@ -101,11 +105,18 @@ void Mission::Enter(MissionPhase next, const MissionObservation& obs) {
   if ((next == MissionPhase::kApproaching || next == MissionPhase::kLanding) &&
       obs.target.has_value()) {
     record.p_T_D = obs.target->pose.p_F_D();
-    const double K3 = next == MissionPhase::kApproaching ? params_.focus_altitude_m
-                                                         : params_.landing_altitude_m;
-    dcbf_.set_params(SwitchDescendingParams(record.p_T_D, K3));
+    const bool landing = next == MissionPhase::kLanding;
+    const double K3 = landing ? params_.landing_altitude_m : params_.focus_altitude_m;
+    // The landing funnel's ring is at least min_funnel_radius_m wide: outside its ring the DCBF
+    // pushes the drone away from the axis, so a ring narrower than the wind's drift would push
+    // it off the target (docs/deviations.md).
+    const double r_min = landing ? params_.min_funnel_radius_m : 0.0;
+    dcbf_.set_params(SwitchDescendingParams(
+        record.p_T_D, K3, std::max(r_min * r_min, kMinSwitchingSquaredDistance_m2)));
   }
   if (next == MissionPhase::kTouchdown) {
+    descent_started_ = false;
+    touchdown_entered_s_ = obs.t_s;
     descent_seen_ = false;
     still_since_s_.reset();
     contact_since_s_.reset();
@@ -233,7 +244,15 @@ void Mission::CommandTouchdown(const MissionObservation& obs) {
     u_xy = -params_.K_nominal.head<2>().cwiseProduct(p_T_D.head<2>());
     u_xy = u_xy.cwiseMax(-params_.v_max_mps.head<2>()).cwiseMin(params_.v_max_mps.head<2>());
   }
-  command_.u_nom = Eigen::Vector3d(u_xy.x(), u_xy.y(), params_.touchdown_speed_mps);
+  // Descend only once centred (or after touchdown_align_timeout_s): the last chance to correct.
+  if (!descent_started_ && obs.target.has_value() &&
+      (obs.target->pose.p_F_D().head<2>().norm() <= params_.touchdown_alignment_m ||
+       obs.t_s - touchdown_entered_s_ >= params_.touchdown_align_timeout_s)) {
+    descent_started_ = true;
+  }
+  if (!obs.target.has_value()) descent_started_ = true;
+  command_.u_nom = Eigen::Vector3d(u_xy.x(), u_xy.y(),
+                                   descent_started_ ? params_.touchdown_speed_mps : 0.0);
   command_.u = command_.u_nom;
   command_.filtered = false;
   command_.pose_loss = PoseLossResponse::kNone;

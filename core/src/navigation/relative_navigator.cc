@@ -85,9 +85,25 @@ bool RelativeNavigator::Update(FrameTrack* track, const FramePose& pose, double 
     return true;  // nothing to use; not an outlier
   }
   const ImuRecord& imu = RecordAt(stamp_s);
-  const Eigen::Matrix3d R_F_D = pose.q_D_F.normalized().conjugate().toRotationMatrix();
-  const Eigen::Vector3d p_F_D = pose.p_F_D();
-  const double measured_heading = HeadingOf(R_F_D * imu.q_N_D.toRotationMatrix().transpose());
+  const Eigen::Matrix3d R_N_D = imu.q_N_D.toRotationMatrix();
+  const Eigen::Matrix3d R_F_D_marker = pose.q_D_F.normalized().conjugate().toRotationMatrix();
+  const double measured_heading = HeadingOf(R_F_D_marker * R_N_D.transpose());
+  // The drone's position in F uses the marker's translation (accurate) but not its rotation: a
+  // small marker's tilt is ambiguous at range (IPPE's two-fold solution), and a few degrees of
+  // tilt times the range would move p_F^D by decimetres. Roll and pitch come from the IMU, the
+  // heading from the filtered marker headings.
+  const auto position_in_F = [&](double heading_rad) -> Eigen::Vector3d {
+    return -(YawRotation(heading_rad) * R_N_D) * pose.p_D_F;
+  };
+
+  double heading = measured_heading;
+  if (track->seen) {
+    const double dt = std::max(0.0, stamp_s - track->stamp_s);
+    const double tau = params_.heading_time_constant_s;
+    const double gain = tau > 0.0 ? dt / (tau + dt) : 1.0;
+    heading = WrapAngle(track->heading_rad + gain * WrapAngle(measured_heading - track->heading_rad));
+  }
+  const Eigen::Vector3d p_F_D = position_in_F(heading);
 
   if (track->seen && params_.max_innovation_m > 0.0) {
     const Eigen::Vector3d predicted =
@@ -96,22 +112,14 @@ bool RelativeNavigator::Update(FrameTrack* track, const FramePose& pose, double 
         ++track->consecutive_rejections < kReinitializeAfter) {
       return false;
     }
-    // Several disagreeing poses in a row: the track, not the markers, is wrong. Start over.
-    if (track->consecutive_rejections >= kReinitializeAfter) track->seen = false;
   }
+  // Several disagreeing poses in a row: the track, not the markers, was wrong. Start over.
+  if (track->consecutive_rejections >= kReinitializeAfter) heading = measured_heading;
   track->consecutive_rejections = 0;
-  if (!track->seen) {
-    track->heading_rad = measured_heading;
-  } else {
-    const double dt = std::max(0.0, stamp_s - track->stamp_s);
-    const double tau = params_.heading_time_constant_s;
-    const double gain = tau > 0.0 ? dt / (tau + dt) : 1.0;
-    track->heading_rad =
-        WrapAngle(track->heading_rad + gain * WrapAngle(measured_heading - track->heading_rad));
-  }
+  track->heading_rad = heading;
+  track->p_F_D_at_stamp = position_in_F(heading);
   track->seen = true;
   track->stamp_s = stamp_s;
-  track->p_F_D_at_stamp = p_F_D;
   track->s_N_at_stamp = imu.s_N;
   track->covariance = pose.covariance;
   return true;

@@ -34,7 +34,11 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("alpha_d_per_s", &p->alpha_d);
   f.Vector("K_nominal_per_s", p->K_nominal);
   f.Number("landing_region_tolerance_m", &p->landing_region_tolerance_m);
+  f.Number("min_funnel_radius_m", &p->min_funnel_radius_m);
+  f.Number("funnel_abort_ratio", &p->funnel_abort_ratio);
   f.Number("touchdown_speed_mps", &p->touchdown_speed_mps);
+  f.Number("touchdown_alignment_m", &p->touchdown_alignment_m);
+  f.Number("touchdown_align_timeout_s", &p->touchdown_align_timeout_s);
   f.Number("thrust_ramp_s", &p->thrust_ramp_s);
   f.Number("land_detect_speed_mps", &p->land_detect_speed_mps);
   f.Number("land_detect_time_s", &p->land_detect_time_s);

@@ -73,6 +73,9 @@ struct MissionGuardValues {
   bool in_focus_region = false;     ///< within focus_radius_m of the focus point
   bool heading_aligned = false;     ///< yaw in T within heading_tolerance_rad
   bool in_landing_region = false;   ///< at or below the landing altitude (+ tolerance)
+  /// Landing: the drone is outside the funnel's ring (by funnel_abort_ratio), where the DCBF
+  /// pushes it away from the target's axis.
+  bool outside_landing_funnel = false;
   bool thrust_ramp_done = false;    ///< touchdown: the thrust has reached zero
 };
 
@@ -86,7 +89,8 @@ struct MissionGuardValues {
 ///  - ascending and approaching hold (zero velocity), and climb after climb_after_s to widen the
 ///    camera's footprint (up to max_altitude_m);
 ///  - landing aborts to approaching, re-parameterizing the DCBF for the focus altitude from the
-///    last state, which lifts the drone back toward the focus region;
+///    last state, which lifts the drone back toward the focus region (it also aborts when the
+///    drone has drifted outside the landing funnel's ring, where the DCBF pushes outward);
 ///  - touchdown is committed and needs no pose.
 class Mission {
  public:
@@ -122,7 +126,10 @@ class Mission {
   MissionPhase phase_ = MissionPhase::kTakeOff;
   MissionCommand command_;
   std::vector<PhaseSwitch> switches_;
-  // Touchdown's land detector: descent seen, then no vertical motion for land_detect_time_s.
+  // Touchdown: the descent starts once centred; the land detector fires after the descent was
+  // seen and then no vertical motion for land_detect_time_s.
+  bool descent_started_ = false;
+  double touchdown_entered_s_ = 0.0;
   bool descent_seen_ = false;
   std::optional<double> still_since_s_;
   std::optional<double> contact_since_s_;

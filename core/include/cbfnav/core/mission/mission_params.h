@@ -30,9 +30,17 @@ struct MissionParams {
   Eigen::Vector3d K_nominal{1.2, 1.2, 1.2};  ///< diagonal of K in u_T = K (p_goal - p_T), 1/s
   /// How close to the landing altitude counts as the landing region, m.
   double landing_region_tolerance_m = 0.02;
+  /// The landing funnel's ring radius 1/sqrt(K1) is at least this, m (eq. K1_K2 with
+  /// l >= r^2): twice the focus ball, so the drone starts its descent well inside the ring.
+  double min_funnel_radius_m = 0.2;
+  /// Landing aborts to approaching beyond this many ring radii from the axis.
+  double funnel_abort_ratio = 1.25;
 
   // Touchdown.
   double touchdown_speed_mps = 0.1;  ///< descent speed below the landing region, m/s
+  /// Touchdown descends once within this of the target's axis (or after the timeout), m.
+  double touchdown_alignment_m = 0.01;
+  double touchdown_align_timeout_s = 5.0;
   double thrust_ramp_s = 1.0;        ///< time to ramp the thrust to zero after contact, s
   /// Land detector: after the descent has been seen, a vertical speed below this ...
   double land_detect_speed_mps = 0.03;
