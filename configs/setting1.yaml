@@ -57,6 +57,7 @@ camera:
   target_layout: layouts/target_marker.yaml
   rate_hz: 30
   latency_s: 0.05
+  parallel_render: true              # the simulator's rendering on all cores
 
 start:
   xy_W_m: [0.0, 0.0]

@@ -124,14 +124,9 @@ const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
     if (next_position_s_ <= t_s) next_position_s_ = t_s + position_period_s_;
   }
 
-  const InertialState state_i = navigator_.StateIn(output_.frame);
-  AttitudeInput input;
-  input.q_i_D = state_i.q_i_D;
-  input.omega_D = state_i.omega_D;
-  input.tau_p_i = output_.velocity.tau_p_i;
-  input.yaw_des_rad = output_.yaw_setpoint_rad;
-  input.dt_s = dt_s;
-  output_.attitude = attitude_.Step(input);
+  output_.attitude = attitude_.Step(MakeAttitudeInput(navigator_.StateIn(output_.frame),
+                                                      output_.velocity.tau_p_i,
+                                                      output_.yaw_setpoint_rad, dt_s));
 
   const double scale = std::clamp(mission_command_.thrust_scale, 0.0, 1.0);
   if (mission_command_.phase == MissionPhase::kLanded || scale == 0.0) {

@@ -119,6 +119,7 @@ void ReadCamera(YamlFields f, const std::string& base_dir, CameraSensingParams* 
   f.Number("latency_s", &p->latency_s);
   f.Number("exposure_s", &p->exposure_s);
   f.Number("noise_sigma_dn", &p->render.noise_sigma_dn);
+  f.Bool("parallel_render", &p->render.parallel);
   f.RejectUnknownKeys();
 }
 
