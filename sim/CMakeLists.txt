@@ -2,7 +2,7 @@
 # and the closed-loop mission (src/mission). Each area's folder lists its own sources with
 # target_sources().
 set(sim_areas "")
-foreach(area plant camera mission)
+foreach(area plant camera mission campaign)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
     list(APPEND sim_areas ${area})
   endif()

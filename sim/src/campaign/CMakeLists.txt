@@ -1,0 +1,2 @@
+target_sources(cbfnav_sim PRIVATE
+  campaign.cc)
