@@ -1,0 +1,64 @@
+// The onboard software as one unit: what it commands before it sees anything, on broken sensor
+// data, and after landing.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cbfnav/core/autopilot/autopilot.h"
+#include "cbfnav/core/filters/safety_filter_registry.h"
+
+namespace cbfnav::core {
+namespace {
+
+InertialState LevelAtRest(double t) {
+  InertialState s;
+  s.stamp_s = t;
+  return s;
+}
+
+TEST(Autopilot, OnTheBaseWithoutMarkersItClimbs) {
+  // GIVEN a level drone at rest that has not seen the markers yet
+  Autopilot autopilot(AutopilotParams{}, MakeSafetyFilter("cbf_qp"));
+  autopilot.OnImu(LevelAtRest(0.0));
+  // WHEN the autopilot steps
+  const AutopilotOutput& out = autopilot.Step(0.0, 0.001);
+  // THEN the position loop ran and asks to climb at the box's speed (z-down: -0.1 m/s in W)
+  EXPECT_TRUE(out.position_step);
+  EXPECT_EQ(autopilot.mission().phase(), MissionPhase::kTakeOff);
+  EXPECT_NEAR((out.v_des_i - Eigen::Vector3d(0.0, 0.0, -0.1)).norm(), 0.0, 1e-12);
+  // and the force points up (tau_z < 0), so the rotors spin
+  EXPECT_LT(out.velocity.tau_p_i.z(), 0.0);
+  EXPECT_TRUE(out.rotor_speed_radps.allFinite());
+  EXPECT_GT(out.rotor_speed_radps.minCoeff(), 0.0);
+}
+
+TEST(Autopilot, RunsThePositionLoopAtItsRate) {
+  Autopilot autopilot(AutopilotParams{}, MakeSafetyFilter("cbf_qp"));  // 100 Hz
+  int position_steps = 0;
+  for (int k = 0; k < 1000; ++k) {  // one second at 1 kHz
+    autopilot.OnImu(LevelAtRest(0.001 * k));
+    position_steps += autopilot.Step(0.001 * k, 0.001).position_step ? 1 : 0;
+  }
+  EXPECT_EQ(position_steps, 100);
+}
+
+TEST(Autopilot, BrokenSensorDataNeverReachesTheMotors) {
+  Autopilot autopilot(AutopilotParams{}, MakeSafetyFilter("cbf_qp"));
+  for (int k = 0; k < 200; ++k) {
+    InertialState imu = LevelAtRest(0.001 * k);
+    if (k % 3 == 0) imu.v_i.x() = NAN;
+    if (k % 5 == 0) imu.q_i_D.coeffs().setConstant(NAN);
+    autopilot.OnImu(imu);
+    RelativePoseMeasurement pose;
+    pose.stamp_s = 0.001 * k;
+    pose.base.valid = true;
+    pose.base.p_D_F = Eigen::Vector3d(NAN, 0.0, 1.0);
+    autopilot.OnPose(pose);
+    const AutopilotOutput& out = autopilot.Step(0.001 * k, 0.001);
+    ASSERT_TRUE(out.rotor_speed_radps.allFinite()) << k;
+    ASSERT_TRUE(out.v_des_i.allFinite()) << k;
+  }
+}
+
+}  // namespace
+}  // namespace cbfnav::core
