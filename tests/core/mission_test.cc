@@ -314,7 +314,7 @@ TEST_F(MissionTest, AnInvalidPoseNeverBecomesANonFiniteCommand) {
 TEST(MissionParams, RejectsOutOfRangeValuesByName) {
   MissionParams p;
   p.landing_altitude_m = 2.0;  // above the focus altitude
-  EXPECT_THAT(p.Validate(), ::testing::HasSubstr("focus_altitude_m = 1.75 is outside [2"));
+  EXPECT_THAT(p.Validate(), ::testing::HasSubstr("focus_altitude_m = 1.75: expected a number in [2"));
   p = {};
   p.v_max_mps.y() = 0.0;
   EXPECT_THAT(p.Validate(), ::testing::HasSubstr("v_max_mps"));

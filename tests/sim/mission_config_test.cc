@@ -48,7 +48,7 @@ TEST(MissionConfig, TheSettingsCarryThePapersValues) {
 
 TEST(MissionConfig, BadInputNamesTheKey) {
   EXPECT_THAT(ErrorOf("mission: {focus_altitude_m: 0.2}"),
-              HasSubstr("test.yaml: mission.focus_altitude_m = 0.2 is outside"));
+              HasSubstr("test.yaml: mission.focus_altitude_m = 0.2: expected a number in [0.35"));
   EXPECT_THAT(ErrorOf("mission: {theta_f_deg: 200}"),
               HasSubstr("mission.theta_f_deg = 200: expected degrees in [1, 179]"));
   EXPECT_THAT(ErrorOf("mission: {alpha_v_per_s: fast}"),

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cbfnav/core/common/text.h"
+#include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::core {
 namespace {
@@ -30,18 +30,11 @@ RobotFrame FrameOf(VelocityFrame frame) {
 }  // namespace
 
 std::string AutopilotParams::Validate() const {
-  if (!(std::isfinite(position_rate_hz) && position_rate_hz >= 1.0 && position_rate_hz <= 1e4)) {
-    return "position_rate_hz = " + FormatNumber(position_rate_hz) + " is outside [1, 10000]";
-  }
-  if (!(std::isfinite(body_frame_time_constant_s) && body_frame_time_constant_s >= 0.0 &&
-        body_frame_time_constant_s <= 60.0)) {
-    return "body_frame_time_constant_s = " + FormatNumber(body_frame_time_constant_s) +
-           " is outside [0, 60]";
-  }
-  if (!(std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.0)) {
-    return "max_yaw_rate_radps = " + FormatNumber(max_yaw_rate_radps) + " must be > 0";
-  }
-  return {};
+  return ParamCheck()
+      .InRange("position_rate_hz", position_rate_hz, 1.0, 1e4)
+      .InRange("body_frame_time_constant_s", body_frame_time_constant_s, 0.0, 60.0)
+      .Positive("max_yaw_rate_radps", max_yaw_rate_radps)
+      .message();
 }
 
 Autopilot::Autopilot(const AutopilotParams& params, std::unique_ptr<SafetyFilter> filter)

@@ -1,5 +1,4 @@
 target_sources(cbfnav_core PRIVATE
-  param_check.cc
   vehicle_state.cc
   adaptive_velocity_controller.cc
   attitude_controller.cc

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cbfnav/core/control/param_check.h"
+#include "cbfnav/core/common/param_check.h"
 #include "cbfnav/core/control/vehicle_state.h"
 
 namespace cbfnav::core {

@@ -6,7 +6,7 @@
 
 #include <Eigen/LU>
 
-#include "cbfnav/core/control/param_check.h"
+#include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::core {
 namespace {

@@ -4,7 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cbfnav/core/common/text.h"
+#include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::core {
 namespace {
@@ -20,14 +20,10 @@ Eigen::Matrix3d YawRotation(double yaw_rad) {
 }
 
 std::string RelativeNavigatorParams::Validate() const {
-  if (!(std::isfinite(heading_time_constant_s) && heading_time_constant_s >= 0.0)) {
-    return "heading_time_constant_s = " + FormatNumber(heading_time_constant_s) +
-           " must be finite and >= 0";
-  }
-  if (!(std::isfinite(max_innovation_m) && max_innovation_m >= 0.0)) {
-    return "max_innovation_m = " + FormatNumber(max_innovation_m) + " must be finite and >= 0";
-  }
-  return {};
+  return ParamCheck()
+      .NonNegative("heading_time_constant_s", heading_time_constant_s)
+      .NonNegative("max_innovation_m", max_innovation_m)
+      .message();
 }
 
 RelativeNavigator::RelativeNavigator(const RelativeNavigatorParams& params) : params_(params) {

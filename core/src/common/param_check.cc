@@ -1,4 +1,4 @@
-#include "cbfnav/core/control/param_check.h"
+#include "cbfnav/core/common/param_check.h"
 
 #include <cmath>
 
