@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "cbfnav/core/common/text.h"
-#include "cbfnav/core/control/param_check.h"
+#include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::sim {
 namespace {

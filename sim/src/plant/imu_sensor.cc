@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "cbfnav/core/control/param_check.h"
+#include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::sim {
 std::string ImuParams::Validate() const {

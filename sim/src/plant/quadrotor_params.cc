@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cbfnav/core/control/param_check.h"
+#include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::sim {
 

@@ -4,7 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cbfnav/core/control/param_check.h"
+#include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::sim {
 
