@@ -3,7 +3,8 @@
 add_executable(cbfnav
   main.cc
   fly_command.cc
-  mission_output.cc)
+  mission_output.cc
+  montecarlo_command.cc)
 target_link_libraries(cbfnav PRIVATE cbfnav::sim CLI11::CLI11 nlohmann_json::nlohmann_json
                       ${OpenCV_LIBS})
 target_compile_definitions(cbfnav PRIVATE

@@ -3,17 +3,21 @@
 #include <CLI/CLI.hpp>
 
 #include "fly_command.h"
+#include "montecarlo_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"cbfnav: CBF-adaptive visual navigation of a UAV between two ground robots"};
   app.require_subcommand(1);
   cbfnav::app::FlyCommand fly;
   cbfnav::app::AddFlyCommand(&app, &fly);
+  cbfnav::app::MonteCarloCommand montecarlo;
+  cbfnav::app::AddMonteCarloCommand(&app, &montecarlo);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (app.got_subcommand("fly")) return cbfnav::app::RunFly(fly);
+  if (app.got_subcommand("montecarlo")) return cbfnav::app::RunMonteCarlo(app, montecarlo);
   return 2;
 }

@@ -9,3 +9,6 @@ cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::
 target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cbfnav_add_test(mission_config_test SOURCES mission_config_test.cc LIBS cbfnav::sim)
 target_compile_definitions(mission_config_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Monte Carlo campaigns (issue 6).
+cbfnav_add_test(campaign_test SOURCES campaign_test.cc LIBS cbfnav::sim)
+target_compile_definitions(campaign_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

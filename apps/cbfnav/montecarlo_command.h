@@ -1,0 +1,32 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace cbfnav::app {
+
+/// `cbfnav montecarlo` and its `merge` step (docs/montecarlo.md).
+struct MonteCarloCommand {
+  std::string config;
+  int runs = -1;        ///< -1: the config's
+  int jobs = 2;
+  std::string out = "out/montecarlo";
+  std::string shard;    ///< "i/n", empty: all runs
+  long long seed = -1;  ///< -1: the config's
+  std::string sensing;
+  std::string backend;
+  bool plots = true;
+  bool quiet = false;
+  std::vector<std::string> merge_inputs;  ///< `merge`: the shards' folders
+};
+
+/// Adds `cbfnav montecarlo` (with its `merge` subcommand) to the app.
+void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* options);
+
+/// Runs whichever of the two was parsed. Exit codes: 0 every run succeeded, 1 some run failed,
+/// 2 bad input, 3 output not written.
+int RunMonteCarlo(const CLI::App& app, const MonteCarloCommand& options);
+
+}  // namespace cbfnav::app
