@@ -92,7 +92,13 @@ void Autopilot::PositionStep(double t_s) {
                         ? Eigen::Vector3d(state_i.R_i_D() * R_Dbar_D.transpose() *
                                           mission_command_.u)
                         : mission_command_.u;
-  output_.velocity = velocity_.Step(state_i.v_i, output_.v_des_i, dt);
+  if (mission_command_.thrust_scale < 1.0) {
+    // On the platform with the thrust ramping down: stop adapting to a velocity the ground
+    // prevents, and push straight up so the drone is held level while the thrust goes.
+    output_.velocity.tau_p_i.head<2>().setZero();
+  } else {
+    output_.velocity = velocity_.Step(state_i.v_i, output_.v_des_i, dt);
+  }
 
   const double max_turn = params_.max_yaw_rate_radps * dt;
   const double turn = WrapAngle(mission_command_.yaw_des_rad - output_.yaw_setpoint_rad);
@@ -126,8 +132,9 @@ const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
     output_.rotor_speed_radps.setZero();  // motors off
     return output_;
   }
+  // Only the collective thrust ramps: the attitude keeps its full authority until motors off.
   const RotorCommand rotors = mixer_.Mix(scale * output_.attitude.thrust_N,
-                                         scale * output_.attitude.torque_D);
+                                         output_.attitude.torque_D);
   output_.rotor_speed_radps =
       rotors.speed_radps.allFinite() ? rotors.speed_radps : Eigen::Vector4d::Zero();
   return output_;

@@ -260,7 +260,8 @@ void Mission::CommandTouchdown(const MissionObservation& obs) {
   const double v_down = obs.v_D.z();
   if (v_down > 0.5 * params_.touchdown_speed_mps) descent_seen_ = true;
   if (!contact_since_s_.has_value()) {
-    if (descent_seen_ && std::abs(v_down) < params_.land_detect_speed_mps) {
+    // "Not descending although told to": resting, or hopping on the feet (rising counts too).
+    if (descent_seen_ && v_down < params_.land_detect_speed_mps) {
       if (!still_since_s_.has_value()) still_since_s_ = obs.t_s;
       if (obs.t_s - *still_since_s_ >= params_.land_detect_time_s) contact_since_s_ = obs.t_s;
     } else {
