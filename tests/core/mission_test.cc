@@ -259,6 +259,22 @@ TEST_F(MissionTest, TouchdownCentresBeforeItDescends) {
   EXPECT_GT(mission_.Step(InTarget(1.2, {0.03, 0.0, -0.34})).u.z(), 0.0);
 }
 
+TEST_F(MissionTest, HoppingOnTheFeetCountsAsContact) {
+  GoTo(MissionPhase::kTouchdown);
+  MissionObservation obs;
+  obs.t_s = 1.0;
+  obs.v_D = {0.0, 0.0, 0.1};  // descending
+  mission_.Step(obs);
+  // The feet hit the platform and the drone bounces: rising, never still, never descending.
+  bool ramping = false;
+  for (double t = 1.01; t < 1.6 && !ramping; t += 0.01) {
+    obs.t_s = t;
+    obs.v_D = {0.0, 0.0, -0.04 - 0.02 * std::sin(40.0 * t)};
+    ramping = mission_.Step(obs).thrust_scale < 1.0;
+  }
+  EXPECT_TRUE(ramping);
+}
+
 TEST_F(MissionTest, HoveringBeforeTheDescentIsNotContact) {
   GoTo(MissionPhase::kTouchdown);
   MissionObservation obs;
