@@ -10,8 +10,6 @@
 namespace cbfnav::core {
 namespace {
 
-double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
-
 // A robot frame seen from another body-fixed frame B instead of D: p_B^F = R_B^D p_D^F,
 // R_B^F = R_B^D R_D^F. The drone's position in F (p_F_D) is unchanged.
 std::optional<StampedFramePose> SeenFrom(std::optional<StampedFramePose> seen,

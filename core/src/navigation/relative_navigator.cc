@@ -7,11 +7,7 @@
 #include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::core {
-namespace {
-
-double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
-
-}  // namespace
+double WrapAngle(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
 
 double HeadingOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 

@@ -97,6 +97,9 @@ class RelativeNavigator {
 /// Yaw of a rotation whose z axis is (close to) vertical, rad in (-pi, pi].
 double HeadingOf(const Eigen::Matrix3d& R);
 
+/// An angle wrapped to [-pi, pi], rad.
+double WrapAngle(double angle_rad);
+
 /// A rotation by `yaw_rad` about z.
 Eigen::Matrix3d YawRotation(double yaw_rad);
 
