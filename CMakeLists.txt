@@ -19,11 +19,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CBFNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CBFNAV_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CBFNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CBFNAV_FUZZ "Build the fuzz targets of tests/fuzz with libFuzzer (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CBFNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(CBFNAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CBFNAV_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in the libraries too
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

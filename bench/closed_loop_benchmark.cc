@@ -45,7 +45,6 @@ class AscendingFlight {
         filter_(core::MakeSafetyFilter("cbf_qp", AnalyticBackend())) {
     request_.barrier = &barrier_;
     request_.alpha = 5.0;                 // alpha_v of the paper
-    request_.u_nom = {1.0, 0.0, 0.0};     // setting 1: toward the target along X_D
     Reset();
   }
 
@@ -67,6 +66,9 @@ class AscendingFlight {
       request_.p = pose->base.p_D_F;  // p_D^W, the argument of eq. (vcbf)
     }
     if (const std::optional<core::InertialState> sample = imu_.Poll(t, truth)) {
+      // Lift off vertically first, as the mission's take-off does: tilting toward the target
+      // with a foot still on the base makes the drone pivot on it in the wind.
+      request_.u_nom = request_.p.z() < kLiftOffHeight_m ? kClimb : kTowardTarget;
       filter_->Filter(request_, &filtered_);
       bad_filter_results_ += filtered_.status == core::FilterStatus::kHold ||
                              filtered_.status == core::FilterStatus::kInvalidInput;
@@ -83,7 +85,10 @@ class AscendingFlight {
   void Check(double min_climb_m) const {
     const sim::PlantState& s = plant_.state();
     if (!s.p_W_D.allFinite() || !s.v_W.allFinite()) throw std::runtime_error("non-finite state");
-    if (-s.p_W_D.z() - 0.2 < min_climb_m) throw std::runtime_error("the drone did not climb");
+    if (const double climb_m = -s.p_W_D.z() - 0.2; climb_m < min_climb_m) {
+      throw std::runtime_error("the drone climbed " + std::to_string(climb_m) + " m, not " +
+                               std::to_string(min_climb_m));
+    }
     if (bad_filter_results_ > 0) throw std::runtime_error("the CBF filter held or failed");
     if (plant_.invalid_command_count() > 0) throw std::runtime_error("NaN reached the rotors");
   }
@@ -100,6 +105,10 @@ class AscendingFlight {
     }
     return config;
   }
+
+  static constexpr double kLiftOffHeight_m = 0.5;  // the base this far below the body: 0.3 m up
+  inline static const Eigen::Vector3d kClimb{0.0, 0.0, -1.0};
+  inline static const Eigen::Vector3d kTowardTarget{1.0, 0.0, 0.0};  // setting 1: along X_D
 
   sim::SimConfig config_;
   sim::World world_;

@@ -16,6 +16,17 @@ campaign:
   drag_scale: [0.8, 1.2]
   noise_sigma_dn: [2.0, 2.0]         # the default camera
   latency_s: [0.05, 0.05]
+  # The default camera, calibrated (camera sensing only; the ideal pose sensor has no camera
+  # model): a short exposure and the lens's own blur, and what a careful calibration leaves:
+  # focal length within +-1 %, principal point within 2 px, the mount p_D^C within 5 mm and
+  # 0.5 degrees. The estimator and the controller keep the calibrated values; the renderer
+  # images with the true ones.
+  exposure_s: [0.0, 0.004]           # motion blur
+  optics_blur_px: [0.4, 0.7]         # Gaussian sigma of the lens + pixel point-spread
+  focal_length_error: [-0.01, 0.01]  # true / calibrated focal length - 1
+  principal_point_offset_px: [0.0, 2.0]
+  camera_position_error_m: [0.0, 0.005]
+  camera_rotation_error_deg: [0.0, 0.5]
   target_offset_m: 0.05              # the target within 5 cm of setting 1's p_W^T1 ...
   target_yaw_offset_deg: 10          # ... and turned by up to 10 degrees: still in view
   start_offset_m: 0.05               # the start anywhere within 5 cm of the base's centre

@@ -2,7 +2,8 @@
 """Figures of a `cbfnav montecarlo` campaign.
 
 Usage: plot_campaign.py OUT_DIR   (reads OUT_DIR/runs.csv, writes OUT_DIR/figures/*.png:
-landing_error_histogram.png, success_vs_wind.png, success_vs_mass.png, worst_runs.png).
+landing_error_histogram.png, success_vs_wind.png, success_vs_mass.png, worst_runs.png; the
+last draws the trajectories in OUT_DIR/worst_runs/run_<index>.csv when they are there).
 """
 import csv
 import os
@@ -53,6 +54,65 @@ def success_by_bin(ax, x, success, label):
     ax.legend(loc="lower left")
 
 
+def badness(r):
+    """The worst runs first: failures, then the largest landing error, then the lower index
+    (the order of sim::WorstRuns, which picks the runs `cbfnav montecarlo` re-flies)."""
+    return (r["success"] == "1", -number(r, "landing_error_m"), int(r["index"]))
+
+
+def load_trajectory(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {key: np.array([number(r, key) for r in rows])
+            for key in ("t_s", "x_T_true_m", "y_T_true_m", "z_T_true_m", "h_d_true")}
+
+
+def worst_runs_figure(out_dir, rows, fig_dir):
+    """The worst runs' true trajectories in the target frame T (re-flown by `cbfnav montecarlo`
+    into OUT_DIR/worst_runs/run_<index>.csv) above a table of their inputs and outcomes."""
+    worst = sorted(rows, key=badness)[:10]
+    flown = [(r, os.path.join(out_dir, "worst_runs", f"run_{r['index']}.csv")) for r in worst]
+    flown = [(r, load_trajectory(p)) for r, p in flown if os.path.exists(p)]
+    columns = ["index", "outcome", "cause", "landing_error_m", "wind_speed_mps", "mass_scale",
+               "min_h_d_landing"]
+    cells = [[r["index"], r["outcome"], r["cause"] or "-"] +
+             [f"{number(r, c):.4f}" for c in columns[3:]] for r in worst]
+    fig = plt.figure(figsize=(15, 4.5 + 0.22 * len(cells)))
+    grid = fig.add_gridspec(2, 3, height_ratios=[3.2, 0.16 * len(cells) + 0.3], hspace=0.3)
+    top, side, height = (fig.add_subplot(grid[0, k]) for k in range(3))
+    for r, t in flown:
+        label = f"run {r['index']}: {r['cause'] or 'ok'}"
+        if r["outcome"] in ("landed", "landed_off_target"):
+            label += f", {100 * number(r, 'landing_error_m'):.1f} cm"
+        line, = top.plot(t["x_T_true_m"], t["y_T_true_m"], linewidth=1, label=label)
+        top.plot(t["x_T_true_m"][-1:], t["y_T_true_m"][-1:], "x", color=line.get_color())
+        side.plot(t["x_T_true_m"], -t["z_T_true_m"], linewidth=1, color=line.get_color())
+        height.plot(t["t_s"], -t["z_T_true_m"], linewidth=1, color=line.get_color())
+    for ax in (top, side):
+        ax.plot([0], [0], "k+", markersize=12)
+    top.set(xlabel="x_T (m)", ylabel="y_T (m)", title="track in the target frame T (x: end)")
+    top.axis("equal")
+    side.set(xlabel="x_T (m)", ylabel="height above T, -z_T (m)", title="side view")
+    height.set(xlabel="t (s)", ylabel="height above T, -z_T (m)", title="height")
+    if flown:
+        top.legend(fontsize=7)
+    else:
+        top.text(0.5, 0.5, "no trajectories: run `cbfnav montecarlo` (or merge --config)",
+                 ha="center", transform=top.transAxes, fontsize=8)
+    table_ax = fig.add_subplot(grid[1, :])
+    table_ax.axis("off")
+    if cells:
+        table = table_ax.table(cellText=cells, colLabels=columns, loc="center")
+        table.auto_set_font_size(False)
+        table.set_fontsize(8)
+    fig.suptitle(f"the worst runs (failures first, then the largest landing errors); "
+                 f"{len(flown)} re-flown")
+    path = os.path.join(fig_dir, "worst_runs.png")
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
 def main():
     out_dir = sys.argv[1]
     rows = load(out_dir)
@@ -85,26 +145,7 @@ def main():
         fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
         plt.close(fig)
 
-    # The worst runs: failures first, then the largest landing errors.
-    def badness(r):
-        return (r["success"] == "1", -number(r, "landing_error_m"))
-
-    worst = sorted(rows, key=badness)[:10]
-    columns = ["index", "outcome", "cause", "landing_error_m", "wind_speed_mps", "mass_scale",
-               "min_h_d_landing"]
-    cells = [[r["index"], r["outcome"], r["cause"] or "-"] +
-             [f"{number(r, c):.4f}" for c in columns[3:]] for r in worst]
-    fig, ax = plt.subplots(figsize=(10, 0.4 * len(cells) + 1))
-    ax.axis("off")
-    if cells:
-        table = ax.table(cellText=cells, colLabels=columns, loc="center")
-        table.auto_set_font_size(False)
-        table.set_fontsize(8)
-    ax.set_title("worst runs (re-fly one with its index's seed inputs from runs.csv)")
-    paths.append(os.path.join(fig_dir, "worst_runs.png"))
-    fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
-    plt.close(fig)
-
+    paths.append(worst_runs_figure(out_dir, rows, fig_dir))
 
 if __name__ == "__main__":
     main()

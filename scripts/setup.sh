@@ -9,6 +9,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libceres-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev   # the sanitizer build and libFuzzer (scripts/sanitize.sh)
   python3 python3-matplotlib python3-numpy
 )
 

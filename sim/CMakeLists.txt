@@ -13,3 +13,7 @@ if(sim_areas)
     add_subdirectory(src/${area})
   endforeach()
 endif()
+# Fault injection (issue 6), a folder of its own.
+if(TARGET cbfnav_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/faults/CMakeLists.txt)
+  add_subdirectory(src/faults)
+endif()

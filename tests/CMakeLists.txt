@@ -4,3 +4,5 @@ foreach(module solvers core estimation sim apps)
     add_subdirectory(${module})
   endif()
 endforeach()
+# Fuzz targets; without CBFNAV_FUZZ their corpora and regressions replay as tests (docs/fuzzing.md).
+add_subdirectory(fuzz)

@@ -97,6 +97,23 @@ nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::Miss
                  {"p_T_D_m", Vector(r.touchdown->p_T_D)},
                  {"p_W_D_m", Vector(r.touchdown->p_W_D)}};
   }
+  nlohmann::json filter_events = nlohmann::json::array();
+  for (const sim::FilterEvent& e : r.filter_events) {
+    filter_events.push_back({{"t_s", e.t_s},
+                             {"phase", core::ToString(e.phase)},
+                             {"filter_status", core::ToString(e.status)},
+                             {"solver_status", solvers::ToString(e.qp_status)},
+                             {"message", e.message}});
+  }
+  const sim::FaultCounts& f = r.faults_injected;
+  const nlohmann::json faults = {{"frames_dropped", f.frames_dropped},
+                                 {"outliers", f.outliers},
+                                 {"late_frames", f.late_frames},
+                                 {"nan_poses", f.nan_poses},
+                                 {"nan_imu_samples", f.nan_imu_samples},
+                                 {"backend_failures", f.backend_failures},
+                                 {"backend_timeouts", f.backend_timeouts},
+                                 {"fallback_failures", f.fallback_failures}};
   return {
       {"scenario", scenario.name},
       {"backend", scenario.filter == "cbf_qp" ? scenario.filter_options.backend : "none"},
@@ -126,6 +143,15 @@ nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::Miss
       {"solver_status_counts", r.qp_status_counts},
       {"position_loop_overruns", r.position_overruns},
       {"poses_rejected", r.poses_rejected},
+      {"poses_invalid", r.poses_invalid},
+      {"poses_out_of_order", r.poses_out_of_order},
+      {"imu_samples_rejected", r.imu_samples_rejected},
+      {"nonfinite_motor_commands", r.nonfinite_motor_commands},
+      {"faults_injected", faults},
+      {"fallback_backend", scenario.filter_options.fallback_backend},
+      {"fallback_events", r.fallback_events},
+      {"backend_hold_events", r.backend_hold_events},
+      {"filter_events", filter_events},
       {"camera",
        {{"frames", r.camera_frames},
         {"render_time_s", r.render_time_s},

@@ -13,7 +13,8 @@ namespace cbfnav::app {
 void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& path);
 
 /// The summary.json document: outcome, landing error, switches with their K1 K2 K3, minimum
-/// barrier values per phase, solver time statistics and status counts, timing.
+/// barrier values per phase, solver time statistics and status counts, the faults injected and
+/// how they were handled (rejected inputs, fallback and hold events), timing.
 nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::MissionResult& result);
 
 }  // namespace cbfnav::app

@@ -8,12 +8,14 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "cbfnav/sim/campaign/campaign.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
+#include "mission_output.h"
 
 namespace cbfnav::app {
 namespace {
@@ -44,9 +46,44 @@ nlohmann::json CampaignSummaryJson(const sim::CampaignSummary& s, const std::str
   return j;
 }
 
-// Writes runs.csv and summary.json into out_dir, then the figures unless told not to.
+// Re-flies the worst runs (each run's inputs come from its index alone, so this is the
+// campaign's run bit for bit, which is checked) and writes their trajectories into
+// out_dir/worst_runs/run_<index>.csv for the worst-runs figure. False when a file failed.
+bool WriteWorstTrajectories(const std::vector<sim::RunOutcome>& runs,
+                            const sim::CampaignConfig& config, const std::string& out_dir,
+                            const MonteCarloCommand& o) {
+  const std::vector<int> worst = sim::WorstRuns(runs, o.worst_runs);
+  std::map<int, const sim::RunOutcome*> by_index;
+  for (const sim::RunOutcome& r : runs) by_index[r.index] = &r;
+  std::vector<sim::MissionResult> results;
+  const std::vector<sim::RunOutcome> again =
+      sim::RunCampaign(config.base, config.spec, worst, o.jobs, {}, &results);
+  const std::filesystem::path dir = std::filesystem::path(out_dir) / "worst_runs";
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);  // no stale trajectories of an earlier campaign
+  std::filesystem::create_directories(dir, ec);
+  for (std::size_t k = 0; k < again.size(); ++k) {
+    const int index = again[k].index;
+    if (!(again[k] == *by_index.at(index))) {
+      std::cerr << "cbfnav montecarlo: run " << index << " re-flown is not the run in runs.csv "
+                << "(another config, seed or sensing?); its trajectory is not written\n";
+      continue;
+    }
+    try {
+      WriteTrajectoryCsv(results[k], (dir / ("run_" + std::to_string(index) + ".csv")).string());
+    } catch (const std::exception& e) {
+      std::cerr << "cbfnav montecarlo: " << e.what() << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+// Writes runs.csv and summary.json into out_dir, then (unless told not to) re-flies the worst
+// runs when the campaign's config is known and draws the figures.
 int WriteCampaign(const std::vector<sim::RunOutcome>& runs, const std::string& out_dir,
-                  const std::string& source, const MonteCarloCommand& o) {
+                  const std::string& source, const MonteCarloCommand& o,
+                  const sim::CampaignConfig* config) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   std::ofstream csv(out_dir + "/runs.csv");
@@ -66,6 +103,9 @@ int WriteCampaign(const std::vector<sim::RunOutcome>& runs, const std::string& o
                 summary.landing_error_p50_m, summary.landing_error_p90_m,
                 summary.landing_error_p99_m, summary.landing_error_max_m, out_dir.c_str(),
                 out_dir.c_str());
+  }
+  if (o.plots && config != nullptr && o.worst_runs > 0) {
+    if (!WriteWorstTrajectories(runs, *config, out_dir, o)) return 3;
   }
   if (o.plots) {
     // Debian's interpreter has Debian's matplotlib even when another python3 is first on PATH.
@@ -89,18 +129,24 @@ bool AllSucceeded(const std::vector<sim::RunOutcome>& runs) {
   return true;
 }
 
+// The campaign file with the command line's overrides.
+sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
+  if (o.config.empty()) throw std::invalid_argument("--config: a campaign file is required");
+  sim::CampaignConfig config = sim::LoadCampaignConfig(o.config);
+  if (o.runs > 0) config.spec.runs = o.runs;
+  if (o.seed >= 0) config.spec.seed = static_cast<std::uint64_t>(o.seed);
+  if (!o.sensing.empty()) {
+    config.base.sensing = o.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
+  }
+  if (!o.backend.empty()) config.base.filter_options.backend = o.backend;
+  return config;
+}
+
 int RunCampaignCommand(const MonteCarloCommand& o) {
   sim::CampaignConfig config;
   int shard = 0, shards = 1;
   try {
-    if (o.config.empty()) throw std::invalid_argument("--config: a campaign file is required");
-    config = sim::LoadCampaignConfig(o.config);
-    if (o.runs > 0) config.spec.runs = o.runs;
-    if (o.seed >= 0) config.spec.seed = static_cast<std::uint64_t>(o.seed);
-    if (!o.sensing.empty()) {
-      config.base.sensing = o.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
-    }
-    if (!o.backend.empty()) config.base.filter_options.backend = o.backend;
+    config = LoadConfig(o);
     if (!o.shard.empty()) {
       char slash = 0;
       std::istringstream in(o.shard);
@@ -133,13 +179,17 @@ int RunCampaignCommand(const MonteCarloCommand& o) {
                 config.spec.runs, std::string(sim::ToString(config.base.sensing)).c_str(), o.jobs,
                 wall);
   }
-  if (const int status = WriteCampaign(runs, o.out, o.config, o); status != 0) return status;
+  if (const int status = WriteCampaign(runs, o.out, o.config, o, &config); status != 0) {
+    return status;
+  }
   return AllSucceeded(runs) ? 0 : 1;
 }
 
 int RunMerge(const MonteCarloCommand& o) {
   std::map<int, sim::RunOutcome> by_index;
+  std::optional<sim::CampaignConfig> config;
   try {
+    if (!o.config.empty()) config = LoadConfig(o);
     for (const std::string& dir : o.merge_inputs) {
       const std::string path = dir + "/runs.csv";
       std::ifstream in(path);
@@ -158,7 +208,10 @@ int RunMerge(const MonteCarloCommand& o) {
   }
   std::vector<sim::RunOutcome> runs;
   for (auto& [index, r] : by_index) runs.push_back(std::move(r));
-  if (const int status = WriteCampaign(runs, o.out, "merge", o); status != 0) return status;
+  const sim::CampaignConfig* refly = config ? &*config : nullptr;
+  if (const int status = WriteCampaign(runs, o.out, "merge", o, refly); status != 0) {
+    return status;
+  }
   return AllSucceeded(runs) ? 0 : 1;
 }
 
@@ -184,12 +237,21 @@ void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* o) {
       ->check(CLI::IsMember(solvers::KnownQpSolverIds()));
   mc->add_flag("!--no-plots", o->plots, "Skip the figures");
   mc->add_flag("--quiet", o->quiet, "No progress line or summary");
+  mc->add_option("--worst-runs", o->worst_runs,
+                 "Re-fly this many worst runs for the trajectory figure (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   CLI::App* merge =
       mc->add_subcommand("merge", "Combine shards' runs.csv into one and recompute the summary");
   merge->add_option("--out", o->out, "Output folder")->required();
   merge->add_option("shards", o->merge_inputs, "The shards' output folders")->required();
   merge->add_flag("!--no-plots", o->plots, "Skip the figures");
   merge->add_flag("--quiet", o->quiet, "No summary");
+  merge->add_option("--config", o->config,
+                    "The shards' campaign file: re-fly the worst runs for the trajectory figure")
+      ->check(CLI::ExistingFile);
+  merge->add_option("--worst-runs", o->worst_runs, "How many worst runs to re-fly")
+      ->check(CLI::NonNegativeNumber);
 }
 
 int RunMonteCarlo(const CLI::App& app, const MonteCarloCommand& o) {

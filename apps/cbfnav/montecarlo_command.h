@@ -19,6 +19,7 @@ struct MonteCarloCommand {
   std::string backend;
   bool plots = true;
   bool quiet = false;
+  int worst_runs = 6;   ///< re-flown for the trajectory figure
   std::vector<std::string> merge_inputs;  ///< `merge`: the shards' folders
 };
 

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cbfnav/solvers/qp_json.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
 
 namespace {
@@ -152,6 +153,40 @@ TEST(CbfnavQp, MissingAndUnknownKeysAreInvalid) {
   EXPECT_EQ(run.lines[1]["message"].get<std::string>().rfind("line 2: unknown key \"speed\"", 0),
             0U);
   EXPECT_EQ(run.lines[2]["message"].get<std::string>().rfind("line 3: expected an object", 0), 0U);
+}
+
+// Inputs found by fuzzing (tests/fuzz/regressions/fuzz_qp_json/): each once ended cbfnav-qp.
+TEST(CbfnavQp, HostileLinesAreInvalidAndProcessingContinues) {
+  const std::string bad_utf8 = "{\"u_nom\": [\xb7\xb7]}";
+  const std::string overflow =
+      R"({"u_nom":[1e999],"A":[],"b":[],"lo":[0],"hi":[1]})";
+  const QpRun run =
+      RunQp("--backend analytic", bad_utf8 + "\n" + overflow + "\n" + kActive + "\n");
+  EXPECT_EQ(run.exit_code, 0) << run.error;
+  ASSERT_EQ(run.lines.size(), 3U) << run.error;
+  const std::string utf8_message = run.lines[0]["message"];
+  EXPECT_EQ(utf8_message.rfind("line 1: malformed JSON", 0), 0U) << utf8_message;
+  EXPECT_NE(utf8_message.find("<0xB7>"), std::string::npos) << utf8_message;
+  const std::string overflow_message = run.lines[1]["message"];
+  EXPECT_EQ(overflow_message.rfind("line 2: malformed JSON", 0), 0U) << overflow_message;
+  EXPECT_NE(overflow_message.find("number overflow"), std::string::npos) << overflow_message;
+  EXPECT_EQ(run.lines[2]["status"], "solved");
+}
+
+// A 16,000-entry first row and 16,000 scalar "rows": 2 GB if A were sized before its rows are
+// checked. The answer names the first bad row and A stays unallocated.
+TEST(CbfnavQp, ALineCannotAskForMoreMemoryThanItHolds) {
+  const int n = 16000;
+  std::string line = R"({"u_nom":[0],"b":[],"lo":[0],"hi":[0],"A":[[0)";
+  for (int j = 1; j < n; ++j) line += ",0";
+  line += "]";
+  for (int i = 1; i < n; ++i) line += ",0";
+  line += "]}";
+  cbfnav::solvers::QpProblem problem;
+  json id;
+  EXPECT_EQ(cbfnav::solvers::ParseProblemLine(line, &problem, &id),
+            "A[1] is number, expected an array of numbers");
+  EXPECT_EQ(problem.A.size(), 0);
 }
 
 TEST(CbfnavQp, UnknownBackendIsAUsageError) {

@@ -114,9 +114,10 @@ TEST(AdaptiveVelocityController, EstimatesStayWithinTheirProjectionBounds) {
 }
 
 TEST(AdaptiveVelocityController, DisturbanceEstimateIntegratesHorizontalErrorOnly) {
-  AdaptiveVelocityController controller(AdaptiveVelocityParams::Tuned());
+  const AdaptiveVelocityParams params = AdaptiveVelocityParams::Tuned();
+  AdaptiveVelocityController controller(params);
   const VelocityCommand out = controller.Step({0.1, 0, 0.1}, {0, 0, 0}, 0.01);
-  EXPECT_NEAR(out.d_hat_N.x(), -0.01 * 18.0 * 0.1, 1e-15);  // -gamma_d e_x dt
+  EXPECT_NEAR(out.d_hat_N.x(), -0.01 * params.gamma_d * 0.1, 1e-15);  // -gamma_d e_x dt
   EXPECT_EQ(out.d_hat_N.y(), 0.0);
 }
 

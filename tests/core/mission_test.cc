@@ -241,10 +241,22 @@ TEST_F(MissionTest, LandingAbortsWhenTheDroneLeavesTheFunnel) {
   GoTo(MissionPhase::kLanding);  // the ring radius is the 0.2 m floor: K1 = 25
   // GIVEN inside 1.25 ring radii (0.25 m): still landing
   EXPECT_EQ(mission_.Step(InTarget(1.0, {0.24, 0.0, -1.0})).phase, MissionPhase::kLanding);
-  // WHEN blown out to 0.26 m, where the DCBF pushes away from the axis
+  // WHEN blown out to 0.26 m, where the DCBF pushes away from the axis, for funnel_abort_delay_s
   // THEN back to approaching, to re-centre at the focus altitude
-  EXPECT_EQ(mission_.Step(InTarget(1.1, {0.0, 0.26, -1.0})).phase, MissionPhase::kApproaching);
+  EXPECT_EQ(mission_.Step(InTarget(1.1, {0.0, 0.26, -1.0})).phase, MissionPhase::kLanding);
+  EXPECT_EQ(mission_.Step(InTarget(1.29, {0.0, 0.26, -1.0})).phase, MissionPhase::kLanding);
+  EXPECT_EQ(mission_.Step(InTarget(1.35, {0.0, 0.26, -1.0})).phase, MissionPhase::kApproaching);
   EXPECT_EQ(mission_.dcbf_params().K3, 1.75);
+}
+
+TEST_F(MissionTest, OneStrayPoseOutsideTheFunnelDoesNotAbortTheLanding) {
+  GoTo(MissionPhase::kLanding);
+  // GIVEN one wrong detection 0.4 m off the axis between good poses on the axis
+  EXPECT_EQ(mission_.Step(InTarget(1.0, {0.4, 0.0, -1.0})).phase, MissionPhase::kLanding);
+  EXPECT_EQ(mission_.Step(InTarget(1.1, {0.0, 0.0, -1.0})).phase, MissionPhase::kLanding);
+  // THEN the timer restarts: a second stray pose later is again only one frame
+  EXPECT_EQ(mission_.Step(InTarget(1.25, {0.4, 0.0, -1.0})).phase, MissionPhase::kLanding);
+  EXPECT_EQ(mission_.Step(InTarget(1.3, {0.0, 0.0, -1.0})).phase, MissionPhase::kLanding);
 }
 
 TEST_F(MissionTest, TouchdownCentresBeforeItDescends) {

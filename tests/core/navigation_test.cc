@@ -1,5 +1,6 @@
 // Relative navigation: heading alignment of the IMU's frame with a robot frame, propagation of a
-// late pose with the IMU's velocity, latency-correct attitude lookup, and outlier rejection.
+// late pose with the IMU's velocity, latency-correct attitude lookup, outlier rejection, and the
+// input checks: stamp order for poses and IMU samples, NaN rejected and counted.
 #include <cmath>
 #include <numbers>
 
@@ -77,7 +78,7 @@ TEST(RelativeNavigator, UsesTheAttitudeAtTheImageTimeNotTheArrivalTime) {
 }
 
 TEST(RelativeNavigator, RejectsAJumpAndRestartsAfterFiveInARow) {
-  RelativeNavigator nav;  // max_innovation_m = 0.5
+  RelativeNavigator nav;  // max_innovation_m = 0.25
   nav.AddImu(Imu(0.0, 0.0, Eigen::Vector3d::Zero()));
   EXPECT_TRUE(nav.AddPose(TargetSeen(0.0, {0.0, 0.0, -1.0}, 0.0)));
   // A detection 2 m away from where the drone must be: an outlier
@@ -105,6 +106,93 @@ TEST(RelativeNavigator, IgnoresBrokenSamples) {
   ASSERT_TRUE(target.has_value());
   EXPECT_TRUE(target->pose.p_D_F.allFinite());
   EXPECT_TRUE(nav.StateIn(RobotFrame::kTarget).v_i.allFinite());
+}
+
+TEST(RelativeNavigator, DropsAFrameOlderThanTheNewestFusedOneAndNeverGoesBackInTime) {
+  // The drone flies 1 m/s along X_N = X_T. A pose taken at 0.10 s is fused; a frame taken at
+  // 0.05 s (late, out of order) arrives after it and is 0.3 m off: it must not be fused, nor may
+  // the estimate's stamp go back. Ground truth at 0.2 s: x = 0.5 + 0.1 * 1 m/s = 0.6 m.
+  RelativeNavigator nav;
+  for (int k = 0; k <= 200; ++k) nav.AddImu(Imu(0.001 * k, 0.0, {1.0, 0.0, 0.0}));
+  EXPECT_TRUE(nav.AddPose(TargetSeen(0.10, {0.5, 0.0, -1.5}, 0.0)));
+  EXPECT_FALSE(nav.AddPose(TargetSeen(0.05, {0.8, 0.0, -1.5}, 0.0)));
+  EXPECT_FALSE(nav.AddPose(TargetSeen(0.10, {0.8, 0.0, -1.5}, 0.0)));  // a repeated frame
+  EXPECT_EQ(nav.out_of_order_count(), 2);
+  EXPECT_EQ(nav.rejected_count(), 0);  // not outliers: the gate never saw them
+  auto target = nav.Frame(RobotFrame::kTarget);
+  ASSERT_TRUE(target.has_value());
+  EXPECT_EQ(target->stamp_s, 0.10);
+  EXPECT_NEAR(target->pose.p_F_D().x(), 0.6, 1e-9);
+  // A newer frame is fused as usual (taken at 0.15 s at x = 0.55, propagated to 0.6).
+  EXPECT_TRUE(nav.AddPose(TargetSeen(0.15, {0.55, 0.0, -1.5}, 0.0)));
+  target = nav.Frame(RobotFrame::kTarget);
+  EXPECT_EQ(target->stamp_s, 0.15);
+  EXPECT_NEAR(target->pose.p_F_D().x(), 0.6, 1e-9);
+  // The stamp order is per frame: the base, never seen, takes a frame of any age.
+  RelativePoseMeasurement base_only;
+  base_only.stamp_s = 0.02;
+  base_only.base = Seen({0.0, 0.0, -1.0}, 0.0);
+  EXPECT_TRUE(nav.AddPose(base_only));
+}
+
+TEST(RelativeNavigator, DropsAFrameOlderThanItsImuHistory) {
+  RelativeNavigator nav;
+  for (int k = 0; k <= 1000; ++k) nav.AddImu(Imu(0.001 * k, 0.0, Eigen::Vector3d::Zero()));
+  // 512 samples kept: the oldest is at 0.489 s
+  EXPECT_FALSE(nav.AddPose(TargetSeen(0.40, {0.0, 0.0, -1.0}, 0.0)));
+  EXPECT_EQ(nav.out_of_order_count(), 1);
+  EXPECT_FALSE(nav.Frame(RobotFrame::kTarget).has_value());
+  EXPECT_TRUE(nav.AddPose(TargetSeen(0.50, {0.0, 0.0, -1.0}, 0.0)));
+}
+
+TEST(RelativeNavigator, RejectsAndCountsNanPosesWithoutTouchingTheEstimate) {
+  RelativeNavigator nav;
+  nav.AddImu(Imu(0.0, 0.0, Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(nav.AddPose(TargetSeen(0.0, {0.2, 0.0, -1.0}, 0.0)));
+  nav.AddImu(Imu(0.03, 0.0, Eigen::Vector3d::Zero()));
+  RelativePoseMeasurement nan_position = TargetSeen(0.03, {0.2, 0.0, -1.0}, 0.0);
+  nan_position.target.p_D_F.z() = NAN;
+  RelativePoseMeasurement nan_rotation = TargetSeen(0.03, {0.2, 0.0, -1.0}, 0.0);
+  nan_rotation.target.q_D_F.w() = NAN;
+  RelativePoseMeasurement nan_stamp = TargetSeen(NAN, {0.2, 0.0, -1.0}, 0.0);
+  RelativePoseMeasurement zero_rotation = TargetSeen(0.03, {0.2, 0.0, -1.0}, 0.0);
+  zero_rotation.target.q_D_F.coeffs().setZero();
+  for (const auto& bad : {nan_position, nan_rotation, nan_stamp, zero_rotation}) {
+    EXPECT_FALSE(nav.AddPose(bad));
+  }
+  EXPECT_EQ(nav.invalid_count(), 4);
+  EXPECT_EQ(nav.rejected_count(), 0);
+  const auto target = nav.Frame(RobotFrame::kTarget);
+  ASSERT_TRUE(target.has_value());
+  EXPECT_EQ(target->stamp_s, 0.0);
+  EXPECT_NEAR((target->pose.p_F_D() - Eigen::Vector3d(0.2, 0.0, -1.0)).norm(), 0.0, 1e-12);
+  // A NaN covariance is an unknown one: the pose itself is used.
+  RelativePoseMeasurement nan_covariance = TargetSeen(0.03, {0.21, 0.0, -1.0}, 0.0);
+  nan_covariance.target.covariance(0, 0) = NAN;
+  EXPECT_TRUE(nav.AddPose(nan_covariance));
+  EXPECT_TRUE(nav.Frame(RobotFrame::kTarget)->pose.covariance.isZero(0.0));
+}
+
+TEST(RelativeNavigator, RejectsAndCountsNanAndOutOfOrderImuSamples) {
+  RelativeNavigator nav;
+  EXPECT_TRUE(nav.AddImu(Imu(0.000, 0.0, {0.1, 0.0, 0.0})));
+  EXPECT_TRUE(nav.AddImu(Imu(0.010, 0.0, {0.1, 0.0, 0.0})));
+  InertialState nan_rate = Imu(0.011, 0.0, {5.0, 0.0, 0.0});
+  nan_rate.omega_D.x() = NAN;
+  InertialState nan_attitude = Imu(0.012, 0.0, {5.0, 0.0, 0.0});
+  nan_attitude.q_i_D.x() = NAN;
+  InertialState nan_stamp = Imu(NAN, 0.0, {5.0, 0.0, 0.0});
+  for (const auto& bad : {nan_rate, nan_attitude, nan_stamp, Imu(0.005, 0.0, {5.0, 0.0, 0.0})}) {
+    EXPECT_FALSE(nav.AddImu(bad));
+  }
+  EXPECT_EQ(nav.rejected_imu_count(), 4);
+  // The last good sample stands for the loops ...
+  EXPECT_EQ(nav.StateIn(RobotFrame::kBase).v_i, Eigen::Vector3d(0.1, 0.0, 0.0));
+  EXPECT_TRUE(nav.StateIn(RobotFrame::kBase).omega_D.allFinite());
+  // ... and the dead reckoning integrates only good samples: 0.1 m/s for 0.02 s.
+  EXPECT_TRUE(nav.AddImu(Imu(0.020, 0.0, {0.1, 0.0, 0.0})));
+  EXPECT_TRUE(nav.AddPose(TargetSeen(0.0, {0.0, 0.0, -1.0}, 0.0)));
+  EXPECT_NEAR(nav.Frame(RobotFrame::kTarget)->pose.p_F_D().x(), 0.002, 1e-12);
 }
 
 }  // namespace

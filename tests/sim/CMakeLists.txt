@@ -12,3 +12,8 @@ target_compile_definitions(mission_config_test PRIVATE CBFNAV_SOURCE_DIR="${PROJ
 # Monte Carlo campaigns (issue 6).
 cbfnav_add_test(campaign_test SOURCES campaign_test.cc LIBS cbfnav::sim)
 target_compile_definitions(campaign_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Injected faults and the behaviour they get (issue 6, docs/faults.md).
+foreach(name fault_injection_test fault_mission_test)
+  cbfnav_add_test(${name} SOURCES ${name}.cc LIBS cbfnav::sim)
+  target_compile_definitions(${name} PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

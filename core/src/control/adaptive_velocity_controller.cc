@@ -14,7 +14,7 @@ AdaptiveVelocityParams AdaptiveVelocityParams::Paper() { return {}; }
 AdaptiveVelocityParams AdaptiveVelocityParams::Tuned() {
   AdaptiveVelocityParams p;
   p.eta_m_per_s = 0.01;
-  p.gamma_d = 18.0;
+  p.gamma_d = 30.0;
   p.eta_d_per_s = 0.01;
   return p;
 }

@@ -38,6 +38,7 @@ void CbfQpFilter::DoFilter(const FilterRequest& request, FilterResult* result) {
   if (fallback_ != nullptr && SolveWith(*fallback_, result)) {
     // Relaxation is still reported: it is a property of the problem, not of the backend.
     result->status = relax ? FilterStatus::kRelaxed : FilterStatus::kFallback;
+    result->fallback_used = true;
     result->message = "primary backend failed (" + failure + "); used " +
                       std::string(fallback_->id());
     return;

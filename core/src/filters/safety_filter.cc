@@ -56,6 +56,7 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
   result->iterations = 0;
   result->solve_time_s = 0.0;
   result->solver_id = {};
+  result->fallback_used = false;
   result->message.clear();
   result->h = 0.0;
   result->constraint_row.setZero();
@@ -63,6 +64,7 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
 
   const auto hold = [&](FilterStatus status, std::string why) {
     result->status = status;
+    result->fallback_used = false;
     // The box may itself be non-finite here; zero is then the only safe command.
     result->u = request.u_lo.allFinite() && request.u_hi.allFinite()
                     ? HoldVelocity(request.u_lo, request.u_hi)

@@ -64,6 +64,7 @@ void Mission::Reset() {
   descent_seen_ = false;
   still_since_s_.reset();
   contact_since_s_.reset();
+  outside_funnel_since_s_.reset();
   last_altitude_m_ = 0.0;
 }
 
@@ -81,8 +82,12 @@ MissionGuardValues Mission::EvaluateGuards(const MissionObservation& obs) {
     g.in_landing_region =
         p_T_D.z() >= -(params_.landing_altitude_m + params_.landing_region_tolerance_m);
     const double K1 = dcbf_.params().K1;
-    g.outside_landing_funnel = phase_ == MissionPhase::kLanding && K1 > 0.0 &&
-                               p_T_D.head<2>().norm() > params_.funnel_abort_ratio / std::sqrt(K1);
+    const bool outside = phase_ == MissionPhase::kLanding && K1 > 0.0 &&
+                         p_T_D.head<2>().norm() > params_.funnel_abort_ratio / std::sqrt(K1);
+    if (!outside) outside_funnel_since_s_.reset();
+    if (outside && !outside_funnel_since_s_.has_value()) outside_funnel_since_s_ = obs.t_s;
+    g.outside_landing_funnel =
+        outside && obs.t_s - *outside_funnel_since_s_ >= params_.funnel_abort_delay_s;
   }
   g.thrust_ramp_done =
       contact_since_s_.has_value() && obs.t_s - *contact_since_s_ >= params_.thrust_ramp_s;
@@ -122,6 +127,7 @@ void Mission::Enter(MissionPhase next, const MissionObservation& obs) {
     contact_since_s_.reset();
   }
   record.dcbf = dcbf_.params();
+  outside_funnel_since_s_.reset();
   phase_ = next;
   if (switches_.size() < switches_.capacity()) switches_.push_back(record);
 }
@@ -199,7 +205,10 @@ void Mission::Command(const MissionObservation& obs, const MissionGuardValues& g
               : params_.u_D_apriori;
       CommandInFrame(obs.base, obs.t_s, u_nom, vcbf_, p_D_W, params_.alpha_v);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
-      if (phase_ == MissionPhase::kTakeOff && !command_.filtered) command_.u = Climb(params_);
+      if (phase_ == MissionPhase::kTakeOff && !command_.filtered) {
+        command_.u = Climb(params_);
+        command_.pose_loss = PoseLossResponse::kClimb;
+      }
       if (command_.filtered) command_.h_v = command_.filter.h;
       break;
     }
@@ -241,7 +250,7 @@ void Mission::CommandTouchdown(const MissionObservation& obs) {
   Eigen::Vector2d u_xy = Eigen::Vector2d::Zero();
   if (obs.target.has_value() && obs.target->pose.valid) {
     const Eigen::Vector3d p_T_D = obs.target->pose.p_F_D();
-    u_xy = -params_.K_nominal.head<2>().cwiseProduct(p_T_D.head<2>());
+    u_xy = -params_.touchdown_position_gain_per_s * p_T_D.head<2>();
     u_xy = u_xy.cwiseMax(-params_.v_max_mps.head<2>()).cwiseMin(params_.v_max_mps.head<2>());
   }
   // Descend only once centred (or after touchdown_align_timeout_s): the last chance to correct.
@@ -258,7 +267,9 @@ void Mission::CommandTouchdown(const MissionObservation& obs) {
   command_.pose_loss = PoseLossResponse::kNone;
 
   const double v_down = obs.v_D.z();
-  if (v_down > 0.5 * params_.touchdown_speed_mps) descent_seen_ = true;
+  // Only a descent this phase commanded counts: the landing phase's own sink rate, carried into
+  // a hover while centring, would make that hover look like contact.
+  if (descent_started_ && v_down > 0.5 * params_.touchdown_speed_mps) descent_seen_ = true;
   if (!contact_since_s_.has_value()) {
     // "Not descending although told to": resting, or hopping on the feet (rising counts too).
     if (descent_seen_ && v_down < params_.land_detect_speed_mps) {

@@ -35,12 +35,18 @@ void RelativeNavigator::Reset() {
   base_ = FrameTrack{};
   target_ = FrameTrack{};
   rejected_ = 0;
+  invalid_ = 0;
+  out_of_order_ = 0;
+  rejected_imu_ = 0;
 }
 
-void RelativeNavigator::AddImu(const InertialState& imu_N) {
+bool RelativeNavigator::AddImu(const InertialState& imu_N) {
+  // A broken sample must not poison the dead reckoning or the attitude loop: the last good one
+  // stands.
   if (!imu_N.v_i.allFinite() || !imu_N.q_i_D.coeffs().allFinite() || !imu_N.omega_D.allFinite() ||
-      !std::isfinite(imu_N.stamp_s)) {
-    return;  // a broken sample must not poison the dead reckoning: the last good one stands
+      !std::isfinite(imu_N.stamp_s) || imu_N.q_i_D.norm() < 0.5) {
+    ++rejected_imu_;
+    return false;
   }
   ImuRecord record;
   record.stamp_s = imu_N.stamp_s;
@@ -48,7 +54,10 @@ void RelativeNavigator::AddImu(const InertialState& imu_N) {
   if (size_ > 0) {
     const ImuRecord& last = history_[newest_];
     const double dt = imu_N.stamp_s - last.stamp_s;
-    if (dt < 0.0) return;
+    if (dt < 0.0) {
+      ++rejected_imu_;
+      return false;
+    }
     // Trapezoidal integration of the velocity: the dead-reckoned position in N.
     record.s_N = last.s_N + 0.5 * dt * (latest_imu_.v_i + imu_N.v_i);
   }
@@ -56,6 +65,7 @@ void RelativeNavigator::AddImu(const InertialState& imu_N) {
   history_[newest_] = record;
   if (size_ < kHistory) ++size_;
   latest_imu_ = imu_N;
+  return true;
 }
 
 const RelativeNavigator::ImuRecord& RelativeNavigator::RecordAt(double stamp_s) const {
@@ -71,10 +81,20 @@ Eigen::Matrix3d RelativeNavigator::R_F_N(const FrameTrack& track) const {
   return YawRotation(track.heading_rad);
 }
 
-bool RelativeNavigator::Update(FrameTrack* track, const FramePose& pose, double stamp_s) {
-  if (!pose.valid || !pose.p_D_F.allFinite() || !pose.q_D_F.coeffs().allFinite() ||
-      size_ == 0 || !std::isfinite(stamp_s)) {
-    return true;  // nothing to use; not an outlier
+RelativeNavigator::Fusion RelativeNavigator::Update(FrameTrack* track, const FramePose& pose,
+                                                    double stamp_s) {
+  if (!pose.valid) return Fusion::kNothing;
+  if (!pose.p_D_F.allFinite() || !pose.q_D_F.coeffs().allFinite() || pose.q_D_F.norm() < 0.5 ||
+      !std::isfinite(stamp_s)) {
+    return Fusion::kInvalid;
+  }
+  if (size_ == 0) return Fusion::kNothing;  // no IMU yet to place it with
+  // Stamp order: a pose older than the newest fused one adds nothing (the position restarts from
+  // the newest measurement, the heading low-pass weighs by stamp time elapsed), and fusing it
+  // would move the estimate back in time. One older than the IMU history cannot be placed.
+  const double oldest_imu_s = history_[(newest_ - size_ + 1 + kHistory) % kHistory].stamp_s;
+  if ((track->seen && stamp_s <= track->stamp_s) || (size_ == kHistory && stamp_s < oldest_imu_s)) {
+    return Fusion::kOutOfOrder;
   }
   const ImuRecord& imu = RecordAt(stamp_s);
   const Eigen::Matrix3d R_N_D = imu.q_N_D.toRotationMatrix();
@@ -102,7 +122,7 @@ bool RelativeNavigator::Update(FrameTrack* track, const FramePose& pose, double 
         track->p_F_D_at_stamp + R_F_N(*track) * (imu.s_N - track->s_N_at_stamp);
     if ((p_F_D - predicted).norm() > params_.max_innovation_m &&
         ++track->consecutive_rejections < kReinitializeAfter) {
-      return false;
+      return Fusion::kOutlier;
     }
   }
   // Several disagreeing poses in a row: the track, not the markers, was wrong. Start over.
@@ -113,17 +133,30 @@ bool RelativeNavigator::Update(FrameTrack* track, const FramePose& pose, double 
   track->seen = true;
   track->stamp_s = stamp_s;
   track->s_N_at_stamp = imu.s_N;
-  track->covariance = pose.covariance;
-  return true;
+  // A broken covariance is an unknown one (zero), not a reason to lose the pose.
+  track->covariance = pose.covariance.allFinite() ? pose.covariance
+                                                  : Eigen::Matrix<double, 6, 6>::Zero();
+  return Fusion::kFused;
 }
 
 bool RelativeNavigator::AddPose(const RelativePoseMeasurement& m) {
   bool accepted = true;
   for (auto [track, pose] : {std::pair{&base_, &m.base}, std::pair{&target_, &m.target}}) {
-    if (!Update(track, *pose, m.stamp_s)) {
-      accepted = false;
-      ++rejected_;
+    switch (Update(track, *pose, m.stamp_s)) {
+      case Fusion::kFused:
+      case Fusion::kNothing:
+        continue;
+      case Fusion::kOutlier:
+        ++rejected_;
+        break;
+      case Fusion::kInvalid:
+        ++invalid_;
+        break;
+      case Fusion::kOutOfOrder:
+        ++out_of_order_;
+        break;
     }
+    accepted = false;
   }
   return accepted;
 }

@@ -28,6 +28,10 @@ std::string CameraSensingParams::Validate() const {
   if (base_layout.markers.empty() || target_layout.markers.empty()) {
     return "base_layout and target_layout: both marker layout files must be given";
   }
+  if (true_camera && (true_camera->intrinsics().width_px != camera.intrinsics().width_px ||
+                      true_camera->intrinsics().height_px != camera.intrinsics().height_px)) {
+    return "true_camera: its image size must be the estimator's camera's";
+  }
   if (base_layout.frame != "W") return "base_layout.frame must be W, not '" + base_layout.frame + "'";
   if (target_layout.frame != "T") {
     return "target_layout.frame must be T, not '" + target_layout.frame + "'";
@@ -54,7 +58,9 @@ CameraPoseSource::CameraPoseSource(const CameraSensingParams& params, const Worl
                                      {params_.target_layout, T_W_T}};
   CameraRenderOptions render = params_.render;
   render.ground_z_W_m = world.params().ground_depth_m;
-  renderer_ = std::make_unique<MarkerSceneRenderer>(params_.camera, std::move(robots), render);
+  // The renderer sees the truth; the localizer below gets only the believed camera.
+  renderer_ = std::make_unique<MarkerSceneRenderer>(params_.true_camera.value_or(params_.camera),
+                                                    std::move(robots), render);
   localizer_ = std::make_unique<estimation::MarkerLocalizer>(
       params_.camera, std::vector<estimation::MarkerLayout>{params_.base_layout,
                                                             params_.target_layout},

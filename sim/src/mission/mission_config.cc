@@ -8,6 +8,7 @@
 
 #include "cbfnav/estimation/camera_model.h"
 #include "cbfnav/estimation/marker_layout.h"
+#include "../faults/fault_config.h"
 #include "../plant/yaml_fields.h"
 
 namespace cbfnav::sim {
@@ -36,7 +37,9 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("landing_region_tolerance_m", &p->landing_region_tolerance_m);
   f.Number("min_funnel_radius_m", &p->min_funnel_radius_m);
   f.Number("funnel_abort_ratio", &p->funnel_abort_ratio);
+  f.Number("funnel_abort_delay_s", &p->funnel_abort_delay_s);
   f.Number("touchdown_speed_mps", &p->touchdown_speed_mps);
+  f.Number("touchdown_position_gain_per_s", &p->touchdown_position_gain_per_s);
   f.Number("touchdown_alignment_m", &p->touchdown_alignment_m);
   f.Number("touchdown_align_timeout_s", &p->touchdown_align_timeout_s);
   f.Number("thrust_ramp_s", &p->thrust_ramp_s);
@@ -143,6 +146,15 @@ MissionScenario ParseMissionScenario(const std::string& yaml_text, const std::st
   ReadAutopilot(top.Map("autopilot"), &s.autopilot);
   ReadNavigation(top.Map("navigation"), &s.autopilot.navigation);
   ReadFilter(top.Map("filter"), &s);
+  top.Map("faults");
+  const YAML::Node& const_root = root;  // the const operator[] looks up without inserting
+  ReadFaults(const_root["faults"], source, &s.faults);
+  // With faults injected, a failed backend falls back to `analytic` unless the file says
+  // otherwise (fallback_backend: "" keeps hold-only; docs/faults.md).
+  const YAML::Node filter = const_root["filter"];
+  const bool fallback_given = filter.IsDefined() && filter.IsMap() &&
+                              filter["fallback_backend"].IsDefined();
+  if (s.faults.Any() && !fallback_given) s.filter_options.fallback_backend = "analytic";
   std::string sensing = "camera";
   top.OneOf("sensing", &sensing, {"camera", "ideal"});
   s.sensing = sensing == "camera" ? Sensing::kCamera : Sensing::kIdeal;

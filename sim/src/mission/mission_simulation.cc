@@ -9,6 +9,10 @@
 
 #include "cbfnav/core/barriers/descending_cbf.h"
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
+#include "cbfnav/core/filters/cbf_qp_filter.h"
+#include "cbfnav/sim/faults/faulty_imu.h"
+#include "cbfnav/sim/faults/faulty_pose_source.h"
+#include "cbfnav/sim/faults/faulty_qp_solver.h"
 #include "cbfnav/sim/plant/denormals.h"
 #include "cbfnav/sim/plant/quadrotor_plant.h"
 #include "cbfnav/sim/sensors/ideal_pose_sensor.h"
@@ -21,7 +25,16 @@ namespace {
 using core::MissionPhase;
 
 // Indices of the random sources, so that adding one never reshuffles the others.
-enum SeedIndex : std::uint64_t { kWindSeed = 1, kImuSeed, kPoseSensorSeed, kRenderSeed };
+enum SeedIndex : std::uint64_t {
+  kWindSeed = 1,
+  kImuSeed,
+  kPoseSensorSeed,
+  kRenderSeed,
+  kPoseFaultSeed,
+  kImuFaultSeed,
+  kBackendFaultSeed,
+  kFallbackFaultSeed,
+};
 
 TimeStats Stats(std::vector<double> samples) {
   TimeStats stats;
@@ -53,6 +66,54 @@ std::unique_ptr<RelativePoseSource> MakePoseSource(const MissionScenario& s, con
   return std::make_unique<CameraPoseSource>(params, world);
 }
 
+// The configured filter; with backend faults, the cbf_qp filter is built here around the
+// fault-injecting decorators (the registry builds the same filter without them).
+struct SafetyFilterWithFaults {
+  std::unique_ptr<core::SafetyFilter> filter;
+  FaultyQpSolver* primary = nullptr;   // owned by filter; null without backend faults
+  FaultyQpSolver* fallback = nullptr;  // owned by filter; null without fallback faults
+};
+
+SafetyFilterWithFaults MakeFilter(const MissionScenario& s) {
+  const FaultSpec& f = s.faults;
+  if (!f.AnyBackendFault()) return {core::MakeSafetyFilter(s.filter, s.filter_options)};
+  SafetyFilterWithFaults out;
+  auto primary = std::make_unique<FaultyQpSolver>(
+      solvers::MakeQpSolver(s.filter_options.backend, s.filter_options.backend_options),
+      FaultyQpSolver::Faults{f.backend_failure_probability, f.backend_timeout_probability,
+                             f.backend_failures},
+      DeriveSeed(s.seed, kBackendFaultSeed));
+  out.primary = primary.get();
+  std::unique_ptr<solvers::QpSolver> fallback;
+  if (!s.filter_options.fallback_backend.empty()) {
+    fallback = solvers::MakeQpSolver(s.filter_options.fallback_backend);
+    if (f.fallback_failure_probability > 0.0) {
+      auto faulty = std::make_unique<FaultyQpSolver>(
+          std::move(fallback), FaultyQpSolver::Faults{f.fallback_failure_probability, 0.0, {}},
+          DeriveSeed(s.seed, kFallbackFaultSeed));
+      out.fallback = faulty.get();
+      fallback = std::move(faulty);
+    }
+  }
+  out.filter = std::make_unique<core::CbfQpFilter>(std::move(primary), std::move(fallback));
+  return out;
+}
+
+void RecordFilterEvent(const TrajectoryRow& row, const core::FilterResult& filter,
+                       MissionResult* result) {
+  if (filter.fallback_used) {
+    ++result->fallback_events;
+  } else if (filter.status == core::FilterStatus::kHold) {
+    ++result->backend_hold_events;
+  } else {
+    return;
+  }
+  if (result->filter_events.size() < MissionResult::kMaxFilterEvents) {
+    result->filter_events.push_back(
+        {row.t_s, row.phase, filter.status, filter.qp_status, filter.message});
+  }
+}
+
 }  // namespace
 
 std::string_view ToString(Sensing sensing) {
@@ -79,6 +140,15 @@ std::string MissionScenario::Validate() const {
   if (sensing == Sensing::kCamera) {
     if (std::string why = camera.Validate(); !why.empty()) return "camera." + why;
   }
+  if (std::string why = faults.Validate(); !why.empty()) return "faults." + why;
+  if (faults.AnyBackendFault() && filter != "cbf_qp") {
+    return "faults: backend faults need filter.name = cbf_qp (the filter is '" + filter + "')";
+  }
+  if (faults.fallback_failure_probability > 0.0 && filter_options.fallback_backend.empty()) {
+    return "faults.fallback_failure_probability = " +
+           std::to_string(faults.fallback_failure_probability) +
+           ": needs a filter.fallback_backend to fail";
+  }
   return {};
 }
 
@@ -103,11 +173,19 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
   DrydenWind wind(wind_params, plant.dt_s());
   ImuParams imu_params = s.sim.imu;
   imu_params.seed = DeriveSeed(s.seed, kImuSeed);
-  ImuSensor imu(imu_params);
+  FaultyImu imu(imu_params, s.faults, DeriveSeed(s.seed, kImuFaultSeed));
   std::unique_ptr<RelativePoseSource> pose_source = MakePoseSource(s, world);
   auto* camera = dynamic_cast<CameraPoseSource*>(pose_source.get());
   if (camera != nullptr && observer) camera->set_frame_observer(std::move(observer));
-  core::Autopilot autopilot(s.autopilot, core::MakeSafetyFilter(s.filter, s.filter_options));
+  FaultyPoseSource* pose_faults = nullptr;
+  if (s.faults.AnyPoseFault()) {
+    auto faulty = std::make_unique<FaultyPoseSource>(std::move(pose_source), s.faults,
+                                                     DeriveSeed(s.seed, kPoseFaultSeed));
+    pose_faults = faulty.get();
+    pose_source = std::move(faulty);
+  }
+  SafetyFilterWithFaults filter = MakeFilter(s);
+  core::Autopilot autopilot(s.autopilot, std::move(filter.filter));
   const core::VisualLockingCbf true_vcbf(s.autopilot.mission.vcbf);
   core::DescendingCbf true_dcbf;
 
@@ -127,6 +205,7 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
   while (true) {
     const double t = plant.time_s();
     const PlantState& truth = plant.state();
+    if (filter.primary != nullptr) filter.primary->set_time(t);
     if (const auto sample = imu.Poll(t, truth)) autopilot.OnImu(*sample);
     if (const auto measurement = pose_source->Poll(t, truth)) autopilot.OnPose(*measurement);
     const core::AutopilotOutput& out = autopilot.Step(t, dt);
@@ -161,9 +240,11 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
       row.filtered = command.filtered;
       row.filter_status = command.filter.status;
       row.qp_status = command.filter.qp_status;
+      row.fallback_used = command.filter.fallback_used;
       row.solve_time_s = command.filter.solve_time_s;
       row.pose_loss = command.pose_loss;
       row.wind_speed_mps = wind.velocity_W().norm();
+      row.rotor_speed_radps = out.rotor_speed_radps;
 
       const std::string_view phase = core::ToString(command.phase);
       result.phase_time_s[std::string(phase)] += 1.0 / s.autopilot.position_rate_hz;
@@ -180,6 +261,7 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
         solve_times.push_back(row.solve_time_s);
         ++result.filter_status_counts[std::string(core::ToString(row.filter_status))];
         ++result.qp_status_counts[std::string(solvers::ToString(row.qp_status))];
+        RecordFilterEvent(row, command.filter, &result);
       }
       result.rows.push_back(row);
     }
@@ -187,6 +269,7 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
       progress({t, command.phase, world.ToTarget(truth.p_W_D)});
     }
 
+    if (!out.rotor_speed_radps.allFinite()) ++result.nonfinite_motor_commands;
     plant.Step(out.rotor_speed_radps, wind.Step());
     ++step;
 
@@ -233,7 +316,20 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
   result.switches = autopilot.mission().switches();
   result.solve_time = Stats(std::move(solve_times));
   result.position_overruns = autopilot.overruns();
-  result.poses_rejected = autopilot.navigator().rejected_count();
+  const core::RelativeNavigator& navigator = autopilot.navigator();
+  result.poses_rejected = navigator.rejected_count();
+  result.poses_invalid = navigator.invalid_count();
+  result.poses_out_of_order = navigator.out_of_order_count();
+  result.imu_samples_rejected = navigator.rejected_imu_count();
+  if (pose_faults != nullptr) result.faults_injected = pose_faults->counts();
+  result.faults_injected.nan_imu_samples = imu.nan_samples();
+  if (filter.primary != nullptr) {
+    result.faults_injected.backend_failures = filter.primary->failures();
+    result.faults_injected.backend_timeouts = filter.primary->timeouts();
+  }
+  if (filter.fallback != nullptr) {
+    result.faults_injected.fallback_failures = filter.fallback->failures();
+  }
   if (camera != nullptr) {
     result.camera_frames = camera->frames();
     result.render_time_s = camera->render_time_s();

@@ -15,6 +15,13 @@ std::string Show(const YAML::Node& value) {
   return out.c_str();
 }
 
+// A map's key as text; YAML allows a list or a map as a key, which no config has.
+std::string KeyText(const YAML::Node& key, const std::string& source, const std::string& path) {
+  if (key.IsScalar()) return key.Scalar();
+  throw std::invalid_argument(source + ": " + (path.empty() ? "(top level)" : path) + ": key " +
+                              Show(key) + ": expected a plain name");
+}
+
 std::string Join(const std::string& path, const std::string& key) {
   if (path.empty()) return key;
   return key.empty() ? path : path + "." + key;
@@ -106,7 +113,7 @@ void YamlFields::StringMap(const char* key, std::map<std::string, std::string>* 
   if (!n.IsMap()) Fail(key, n, "a map of key: value");
   for (const auto& entry : n) {
     if (!entry.second.IsScalar()) Fail(key, n, "a map of scalar values");
-    (*value)[entry.first.as<std::string>()] = entry.second.as<std::string>();
+    (*value)[KeyText(entry.first, source_, Join(path_, key))] = entry.second.Scalar();
   }
 }
 
@@ -162,7 +169,7 @@ YamlFields YamlFields::Map(const char* key) {
 void YamlFields::RejectUnknownKeys() const {
   if (!node_.IsDefined() || !node_.IsMap()) return;
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = KeyText(entry.first, source_, path_);
     if (!used_.count(key)) {
       std::string known;
       for (const std::string& k : used_) known += (known.empty() ? "" : ", ") + k;

@@ -49,8 +49,9 @@ struct AdaptiveVelocityParams {
   static AdaptiveVelocityParams Paper();
   /// The paper's laws with a 50x smaller eta_m (in SI units the paper's eta_m = 0.5 leaves a
   /// steady sink rate of about eta_m m / 9.81 = 0.1 m/s on a 2 kg drone) and the horizontal
-  /// disturbance estimate on (gamma_d 18: with K_v a PI loop at 3 rad/s, damping ratio 1 for
-  /// 2 kg), which rejects the steady wind drag that the paper's laws leave as an error.
+  /// disturbance estimate on (gamma_d 30: with K_v a PI loop at 3.9 rad/s, damping ratio 0.77
+  /// for 2 kg), which rejects the steady wind drag that the paper's laws leave as an error and
+  /// the slow part of the gusts (docs/deviations.md, issue 6).
   static AdaptiveVelocityParams Tuned();
 
   /// Empty when valid, otherwise the first field out of range, its value and the range.

@@ -47,6 +47,9 @@ struct FilterResult {
   int iterations = 0;
   double solve_time_s = 0.0;    ///< backend time, summed over primary and fallback
   std::string_view solver_id;   ///< the backend whose answer u is (empty when none)
+  /// The primary backend failed and u is the fallback backend's answer (status kFallback, or
+  /// kRelaxed when the problem was relaxed as well).
+  bool fallback_used = false;
   std::string message;          ///< empty unless something went wrong
 
   bool relaxed() const { return status == FilterStatus::kRelaxed; }

@@ -133,6 +133,7 @@ class Mission {
   bool descent_seen_ = false;
   std::optional<double> still_since_s_;
   std::optional<double> contact_since_s_;
+  std::optional<double> outside_funnel_since_s_;
   double last_altitude_m_ = 0.0;  // last known altitude above the phase's frame, m
 };
 

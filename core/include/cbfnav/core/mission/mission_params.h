@@ -33,11 +33,17 @@ struct MissionParams {
   /// The landing funnel's ring radius 1/sqrt(K1) is at least this, m (eq. K1_K2 with
   /// l >= r^2): twice the focus ball, so the drone starts its descent well inside the ring.
   double min_funnel_radius_m = 0.2;
-  /// Landing aborts to approaching beyond this many ring radii from the axis.
+  /// Landing aborts to approaching beyond this many ring radii from the axis ...
   double funnel_abort_ratio = 1.25;
+  /// ... seen for this long, s: one wrong detection that slips through the navigator's gate
+  /// must not abort a landing (about 6 frames at 30 Hz).
+  double funnel_abort_delay_s = 0.2;
 
   // Touchdown.
   double touchdown_speed_mps = 0.1;  ///< descent speed below the landing region, m/s
+  /// Horizontal gain of the touchdown's position hold u_xy = -k p_xy, 1/s. Not the paper's K:
+  /// the last 15 cm are flown blind to the DCBF and gusts push hardest relative to the pad here.
+  double touchdown_position_gain_per_s = 3.0;
   /// Touchdown descends once within this of the target's axis (or after the timeout), m.
   double touchdown_alignment_m = 0.01;
   double touchdown_align_timeout_s = 5.0;

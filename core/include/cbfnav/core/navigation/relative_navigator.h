@@ -21,8 +21,10 @@ struct RelativeNavigatorParams {
   /// markers' yaw is noisy at 30 Hz, the IMU's is smooth but its frame is not the robots'.
   double heading_time_constant_s = 0.3;
   /// A pose whose position jumps more than this from the prediction is rejected, m (0: off);
-  /// five rejections in a row restart the frame's track from the measurement.
-  double max_innovation_m = 0.5;
+  /// five rejections in a row restart the frame's track from the measurement. At 0.1 m/s the
+  /// drone moves 3 mm a frame: 0.25 m leaves room for a second of dead reckoning and a degree of
+  /// heading error at 2 m, and rejects a marker pose 20 degrees off (about 0.6 m at 1.75 m).
+  double max_innovation_m = 0.25;
 
   std::string Validate() const;
 };
@@ -42,11 +44,12 @@ class RelativeNavigator {
 
   void Reset();
 
-  /// One IMU sample (state in N). Samples must come in time order.
-  void AddImu(const InertialState& imu_N);
+  /// One IMU sample (state in N). Returns false when it was rejected (non-finite or out of
+  /// order).
+  bool AddImu(const InertialState& imu_N);
 
   /// One pose measurement; its stamp may lie in the past (latency). Returns false when a frame
-  /// in it was rejected as an outlier.
+  /// in it was rejected (outlier, non-finite or out of order).
   bool AddPose(const RelativePoseMeasurement& measurement);
 
   /// F's latest accepted pose in D, propagated to the latest IMU sample; none before the first.
@@ -58,7 +61,15 @@ class RelativeNavigator {
   /// R_F^N's heading, rad; nullopt before F is first seen.
   std::optional<double> HeadingOffset(RobotFrame frame) const;
 
+  /// Pose frames rejected as outliers by the innovation gate.
   int rejected_count() const { return rejected_; }
+  /// Pose frames claimed valid but with a non-finite field or stamp.
+  int invalid_count() const { return invalid_; }
+  /// Pose frames not newer than the frame's newest fused pose (late, out of order, repeated),
+  /// or older than the IMU history.
+  int out_of_order_count() const { return out_of_order_; }
+  /// IMU samples with a non-finite field or stamp, or older than the previous sample.
+  int rejected_imu_count() const { return rejected_imu_; }
 
  private:
   struct ImuRecord {
@@ -76,13 +87,15 @@ class RelativeNavigator {
     int consecutive_rejections = 0;
   };
 
-  bool Update(FrameTrack* track, const FramePose& pose, double stamp_s);
+  enum class Fusion { kFused, kNothing, kOutlier, kInvalid, kOutOfOrder };
+
+  Fusion Update(FrameTrack* track, const FramePose& pose, double stamp_s);
   const ImuRecord& RecordAt(double stamp_s) const;
   Eigen::Matrix3d R_F_N(const FrameTrack& track) const;
   const FrameTrack& Track(RobotFrame frame) const;
 
-  static constexpr int kHistory = 512;
-  static constexpr int kReinitializeAfter = 5;  // consecutive rejected poses that restart a track  // IMU samples kept: 0.5 s at 1 kHz covers any latency
+  static constexpr int kHistory = 512;  // IMU samples kept: 0.5 s at 1 kHz covers any latency
+  static constexpr int kReinitializeAfter = 5;  // consecutive rejected poses that restart a track
 
   RelativeNavigatorParams params_;
   std::array<ImuRecord, kHistory> history_;
@@ -92,6 +105,9 @@ class RelativeNavigator {
   FrameTrack base_;
   FrameTrack target_;
   int rejected_ = 0;
+  int invalid_ = 0;
+  int out_of_order_ = 0;
+  int rejected_imu_ = 0;
 };
 
 /// Yaw of a rotation whose z axis is (close to) vertical, rad in (-pi, pi].

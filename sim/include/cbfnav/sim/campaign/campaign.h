@@ -4,6 +4,7 @@
 #include <functional>
 #include <iosfwd>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,17 @@ struct CampaignSpec {
   Range drag_scale{1.0, 1.0};        ///< every drag coefficient
   Range noise_sigma_dn{2.0, 2.0};    ///< camera read noise, 8-bit DN (camera sensing)
   Range latency_s{0.05, 0.05};       ///< of the sensing in use (camera or pose sensor)
+  // Camera blur (camera sensing); unset: the mission's values.
+  std::optional<Range> exposure_s;      ///< motion-blur exposure time, s, below 1 / camera rate
+  std::optional<Range> optics_blur_px;  ///< optics point-spread, Gaussian sigma, px
+  // Calibration errors (camera sensing): the renderer images with the true camera, the
+  // estimator and the controller keep the mission's (believed) intrinsics and p_D^C.
+  Range focal_length_error{0.0, 0.0};         ///< true focal length / believed - 1 (fx, fy)
+  Range principal_point_offset_px{0.0, 0.0};  ///< |true - believed principal point|, any direction
+  Range camera_position_error_m{0.0, 0.0};    ///< |true - believed p_D^C|, any direction in D
+  Range camera_rotation_error_rad{0.0, 0.0};  ///< angle of the true mount's rotation, any axis
+  /// Pose frames lost (the fault layer's frame_drop_probability); unset: the mission's.
+  std::optional<Range> frame_drop_probability;
   double target_offset_m = 0.0;      ///< target position: a uniform disc of this radius, in W
   double target_yaw_offset_rad = 0.0;  ///< target heading: uniform in +-this
   double start_offset_m = 0.0;       ///< start on the base: a uniform disc of this radius, in W
@@ -40,7 +52,11 @@ struct CampaignSpec {
   /// phases' minima are recorded, not judged: they may start outside their safe sets).
   double barrier_margin = 0.05;
 
+  /// Empty when valid, otherwise a message naming the key, its value and the expected range.
   std::string Validate() const;
+  /// The limits that depend on the mission, for either sensing: exposure_s below one camera
+  /// frame, latency_s within what the sensors can hold in flight.
+  std::string ValidateFor(const MissionScenario& base) const;
 };
 
 /// What one run sampled (besides the spec's fixed choices).
@@ -54,6 +70,17 @@ struct SampledInputs {
   Eigen::Vector2d target_offset_W_m = Eigen::Vector2d::Zero();
   double target_yaw_offset_rad = 0.0;
   Eigen::Vector2d start_xy_W_m = Eigen::Vector2d::Zero();
+  // What the run used (sampled, or the mission's value when the spec leaves it unset). Older
+  // runs.csv files without these columns read back the CameraSensingParams defaults.
+  double exposure_s = 0.0;
+  double optics_blur_px = 0.5;
+  double focal_length_error = 0.0;
+  Eigen::Vector2d principal_point_offset_px = Eigen::Vector2d::Zero();   ///< true - believed
+  Eigen::Vector3d camera_position_error_D_m = Eigen::Vector3d::Zero();  ///< true - believed p_D^C
+  /// Rotation vector of the true mount relative to the believed one, in D:
+  /// R_D_Copt(true) = Exp(this) R_D_Copt(believed).
+  Eigen::Vector3d camera_rotation_error_D_rad = Eigen::Vector3d::Zero();
+  double frame_drop_probability = 0.0;
 
   bool operator==(const SampledInputs&) const = default;
 };
@@ -90,17 +117,26 @@ MissionScenario SampleScenario(const MissionScenario& base, const CampaignSpec& 
 RunOutcome JudgeRun(int run_index, const SampledInputs& inputs, const MissionResult& result,
                     const CampaignSpec& spec);
 
-/// Samples and flies one run; an exception becomes outcome "error" with its message as cause.
-RunOutcome FlyRun(const MissionScenario& base, const CampaignSpec& spec, int run_index);
+/// Samples and flies one run; an exception becomes outcome "error". When `result` is given it
+/// receives the whole MissionResult (trajectory rows included), e.g. to re-fly a worst run.
+RunOutcome FlyRun(const MissionScenario& base, const CampaignSpec& spec, int run_index,
+                  MissionResult* result = nullptr);
+
+/// The `count` worst runs' indices, worst first: failures before successes, then the largest
+/// landing error, then the lower index (the order of the worst-runs figure).
+std::vector<int> WorstRuns(const std::vector<RunOutcome>& runs, int count);
 
 /// The run indices of shard `shard` of `shards`: index % shards == shard.
 std::vector<int> ShardIndices(int runs, int shard, int shards);
 
 /// Flies `indices` on `jobs` threads (each run builds its own MissionSimulation). `progress`
 /// (done, total), called after each run under a lock, may be empty. Returns runs by index.
+/// `results`, when given, receives each run's whole MissionResult in the same order (meant for
+/// a few runs, e.g. re-flying the worst: a result holds the trajectory).
 std::vector<RunOutcome> RunCampaign(const MissionScenario& base, const CampaignSpec& spec,
                                     const std::vector<int>& indices, int jobs,
-                                    const std::function<void(int, int)>& progress = {});
+                                    const std::function<void(int, int)>& progress = {},
+                                    std::vector<MissionResult>* results = nullptr);
 
 /// Wilson score interval of a binomial proportion at normal quantile z (1.96: 95 %).
 struct Interval {
@@ -132,7 +168,9 @@ CampaignSummary Summarize(const std::vector<RunOutcome>& runs);
 /// runs.csv: one row per run, inputs (degrees for angles, labelled) then outcomes. Numbers are
 /// written with enough digits to read back exactly.
 void WriteRunsCsv(const std::vector<RunOutcome>& runs, std::ostream& out);
-/// Reads WriteRunsCsv's format; throws std::invalid_argument naming the source and line.
+/// Reads WriteRunsCsv's format, columns matched by the header's names (so older files without
+/// the camera-error columns read too, with the SampledInputs defaults); throws
+/// std::invalid_argument naming the source, the line and the column.
 std::vector<RunOutcome> ReadRunsCsv(std::istream& in, const std::string& source);
 
 /// Reads a campaign file: `mission:` (a mission file, relative to the campaign file's folder)

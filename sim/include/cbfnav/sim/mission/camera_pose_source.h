@@ -23,7 +23,11 @@ struct CameraSensingParams {
   double latency_s = 0.05;
   /// Exposure time for motion blur, s (0: no blur).
   double exposure_s = 0.0;
+  /// The camera the estimator believes in (the calibration: intrinsics and mount, p_D^C).
   estimation::CameraModel camera = estimation::CameraModel::D455Default();
+  /// The camera as it really is, which the renderer images with (a calibration error is the
+  /// difference); empty: exactly `camera`. Must have `camera`'s image size.
+  std::optional<estimation::CameraModel> true_camera;
   estimation::MarkerLayout base_layout;    ///< frame "W"
   estimation::MarkerLayout target_layout;  ///< frame "T"
   CameraRenderOptions render;

@@ -11,6 +11,7 @@
 
 #include "cbfnav/core/autopilot/autopilot.h"
 #include "cbfnav/core/filters/safety_filter_registry.h"
+#include "cbfnav/sim/faults/fault_spec.h"
 #include "cbfnav/sim/mission/camera_pose_source.h"
 #include "cbfnav/sim/plant/contact_model.h"
 #include "cbfnav/sim/sim_config.h"
@@ -39,6 +40,7 @@ struct MissionScenario {
   double max_time_s = 300.0;       ///< a mission not landed by then has failed
   double settle_after_landing_s = 1.0;  ///< keep simulating this long after motors off
   std::uint64_t seed = 1;          ///< mixed into every random source (wind, IMU, sensors)
+  FaultSpec faults;                ///< injected faults (none by default), docs/faults.md
 
   std::string Validate() const;
 };
@@ -64,9 +66,21 @@ struct TrajectoryRow {
   bool filtered = false;
   core::FilterStatus filter_status = core::FilterStatus::kHold;
   solvers::QpStatus qp_status = solvers::QpStatus::kNotSolved;
+  bool fallback_used = false;  ///< the primary backend failed, u is the fallback's answer
   double solve_time_s = 0.0;
   core::PoseLossResponse pose_loss = core::PoseLossResponse::kNone;
   double wind_speed_mps = 0.0;
+  Eigen::Vector4d rotor_speed_radps = Eigen::Vector4d::Zero();  ///< what the motors were sent
+};
+
+/// A position step on which the safety filter's primary backend failed: the fallback's answer
+/// was flown (kFallback, or kRelaxed), or every backend failed and the hold command was.
+struct FilterEvent {
+  double t_s = 0.0;
+  core::MissionPhase phase = core::MissionPhase::kTakeOff;
+  core::FilterStatus status = core::FilterStatus::kHold;
+  solvers::QpStatus qp_status = solvers::QpStatus::kNotSolved;  ///< the last backend's
+  std::string message;  ///< the filter's, naming the failed backend and why
 };
 
 /// Order statistics of a sample, for the solver times.
@@ -92,7 +106,19 @@ struct MissionResult {
   std::map<std::string, int> filter_status_counts;
   std::map<std::string, int> qp_status_counts;
   int position_overruns = 0;
-  int poses_rejected = 0;
+  int poses_rejected = 0;       ///< pose frames rejected as outliers (innovation gate)
+  int poses_invalid = 0;        ///< pose frames with non-finite fields, rejected at the input
+  int poses_out_of_order = 0;   ///< pose frames older than the newest fused one, dropped
+  int imu_samples_rejected = 0; ///< IMU samples with non-finite fields, rejected at the input
+  int nonfinite_motor_commands = 0;  ///< plant steps whose rotor speeds were not finite (must be 0)
+  FaultCounts faults_injected;  ///< what the scenario's `faults` injected
+  /// Position steps flown on the fallback backend's answer, and on the hold command because
+  /// every backend failed.
+  int fallback_events = 0;
+  int backend_hold_events = 0;
+  /// The first kMaxFilterEvents of those steps.
+  std::vector<FilterEvent> filter_events;
+  static constexpr std::size_t kMaxFilterEvents = 20;
   int camera_frames = 0;
   double render_time_s = 0.0, estimate_time_s = 0.0;
   double wall_time_s = 0.0;

@@ -1,9 +1,9 @@
-#include "qp_json.h"
+#include "cbfnav/solvers/qp_json.h"
 
 #include <array>
 #include <string_view>
 
-namespace cbfnav::apps {
+namespace cbfnav::solvers {
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -34,22 +34,38 @@ std::string ReadRows(const json& value, Eigen::Index num_vars, Eigen::MatrixXd* 
   const auto rows = static_cast<Eigen::Index>(value.size());
   Eigen::Index cols = num_vars;  // an empty A has m = 0 rows of n columns
   if (rows > 0 && value[0].is_array()) cols = static_cast<Eigen::Index>(value[0].size());
-  out->resize(rows, cols);
   Eigen::VectorXd row;
+  const auto field = [](Eigen::Index i) { return "A[" + std::to_string(i) + "]"; };
+  // The shape first: rows x cols is allocated only once the line holds that many numbers, so a
+  // short line ([[0, .. 0], 0, .. 0]) cannot ask for gigabytes.
   for (Eigen::Index i = 0; i < rows; ++i) {
-    const std::string field = "A[" + std::to_string(i) + "]";
-    if (std::string why = ReadNumbers(value[i], field, &row); !why.empty()) return why;
-    if (row.size() != cols) {
-      return field + " has " + std::to_string(row.size()) + " entries, A[0] has " +
+    if (!value[i].is_array()) return ReadNumbers(value[i], field(i), &row);
+    if (static_cast<Eigen::Index>(value[i].size()) != cols) {
+      return field(i) + " has " + std::to_string(value[i].size()) + " entries, A[0] has " +
              std::to_string(cols);
     }
+  }
+  out->resize(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    if (std::string why = ReadNumbers(value[i], field(i), &row); !why.empty()) return why;
     out->row(i) = row.transpose();
   }
   return {};
 }
 
 std::string Malformed(const std::string& line, const char* what) {
-  std::string message = std::string("malformed JSON: ") + what;
+  // The parser quotes the bytes it read, which may be invalid UTF-8 that no JSON string may hold
+  // (the result line could not be written): those bytes are given as <0xB7>.
+  std::string message = "malformed JSON: ";
+  for (const char* c = what; *c != '\0'; ++c) {
+    const auto byte = static_cast<unsigned char>(*c);
+    if (byte < 0x80) {
+      message += *c;
+    } else {
+      static constexpr char kHex[] = "0123456789ABCDEF";
+      message += std::string("<0x") + kHex[byte >> 4] + kHex[byte & 0xF] + ">";
+    }
+  }
   if (line.find("NaN") != std::string::npos || line.find("Infinity") != std::string::npos) {
     message += " (NaN and Infinity are not JSON; inputs must be finite)";
   }
@@ -58,12 +74,12 @@ std::string Malformed(const std::string& line, const char* what) {
 
 }  // namespace
 
-std::string ParseProblemLine(const std::string& line, solvers::QpProblem* problem, json* id) {
+std::string ParseProblemLine(const std::string& line, QpProblem* problem, json* id) {
   *id = json();
   json document;
   try {
     document = json::parse(line);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     return Malformed(line, e.what());
   }
   if (!document.is_object()) {
@@ -90,15 +106,15 @@ std::string ParseProblemLine(const std::string& line, solvers::QpProblem* proble
   return why;
 }
 
-json ResultLine(const solvers::QpResult& result, const json& id) {
+json ResultLine(const QpResult& result, const json& id) {
   json line;
   if (!id.is_null()) line["id"] = id;
-  const bool solved = result.status == solvers::QpStatus::kSolved;
+  const bool solved = result.status == QpStatus::kSolved;
   line["u"] = json::array();
   if (solved) {
     for (Eigen::Index j = 0; j < result.u.size(); ++j) line["u"].push_back(result.u[j]);
   }
-  line["status"] = std::string(solvers::ToString(result.status));
+  line["status"] = std::string(ToString(result.status));
   line["iterations"] = result.iterations;
   line["solve_time_s"] = result.solve_time_s;
   line["objective"] = solved ? json(result.objective) : json();
@@ -107,10 +123,10 @@ json ResultLine(const solvers::QpResult& result, const json& id) {
 }
 
 json InvalidInputLine(const std::string& message, const json& id) {
-  solvers::QpResult result;
-  result.status = solvers::QpStatus::kInvalidInput;
+  QpResult result;
+  result.status = QpStatus::kInvalidInput;
   result.message = message;
   return ResultLine(result, id);
 }
 
-}  // namespace cbfnav::apps
+}  // namespace cbfnav::solvers

@@ -1,0 +1,27 @@
+# Fuzz targets (docs/fuzzing.md): one LLVMFuzzerTestOneInput per file. With CBFNAV_FUZZ (clang)
+# each is a libFuzzer program; without it each is linked to corpus_runner.cc. Either way CTest
+# replays the target's seed corpus and its regressions.
+set(fuzz_targets fuzz_mission_config fuzz_campaign_config fuzz_qp_json)
+set(fuzz_libs_fuzz_mission_config cbfnav::sim yaml-cpp)
+set(fuzz_libs_fuzz_campaign_config cbfnav::sim yaml-cpp)
+set(fuzz_libs_fuzz_qp_json cbfnav::solvers)
+
+foreach(name ${fuzz_targets})
+  if(CBFNAV_FUZZ)
+    add_executable(${name} ${name}.cc)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    set(replay_flags -runs=0)  # run every input once, fuzz nothing
+  else()
+    add_executable(${name} ${name}.cc corpus_runner.cc)
+    set(replay_flags "")
+  endif()
+  target_link_libraries(${name} PRIVATE ${fuzz_libs_${name}})
+  target_compile_definitions(${name} PRIVATE CBFNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+  set(folders ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  file(GLOB regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}/*)
+  if(regressions)
+    list(APPEND folders ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  endif()
+  add_test(NAME ${name}_corpus COMMAND ${name} ${replay_flags} ${folders})
+  set_tests_properties(${name}_corpus PROPERTIES LABELS fuzz TIMEOUT 120)
+endforeach()

@@ -1,0 +1,24 @@
+# The nominal envelope of issue 6: mean wind 0-6 m/s from any direction with turbulence, the true
+# mass within +-20 % of the controller's a-priori one, the default camera, on the paper's
+# setting 1. Every key is documented in docs/montecarlo.md. Ideal sensing by default (about 30 ms
+# a run); `cbfnav montecarlo --sensing camera` flies the rendered camera instead (about 10 s a run).
+mission: setting1.yaml               # relative to this file's folder
+sensing: ideal
+
+campaign:
+  runs: 500
+  seed: 1
+  wind_speed_mps: [0.0, 6.0]
+  wind_direction_deg: [-180, 180]
+  turbulence: true
+  mass_scale: [0.8, 1.2]
+  inertia_scale: [0.8, 1.2]
+  drag_scale: [0.8, 1.2]
+  noise_sigma_dn: [2.0, 2.0]         # the default camera
+  latency_s: [0.05, 0.05]
+  target_offset_m: 0.05              # the target within 5 cm of setting 1's p_W^T1 ...
+  target_yaw_offset_deg: 10          # ... and turned by up to 10 degrees: still in view
+  start_offset_m: 0.05               # the start anywhere within 5 cm of the base's centre
+  max_time_s: 120
+  landing_tolerance_m: 0.02
+  barrier_margin: 0.05               # fail when a true h_v or h_d falls below -0.05

@@ -1,0 +1,2 @@
+mission: {name: inline, sensing: ideal}
+campaign: {runs: 1}

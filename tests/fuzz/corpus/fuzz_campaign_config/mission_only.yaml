@@ -1,0 +1,1 @@
+mission: setting1.yaml

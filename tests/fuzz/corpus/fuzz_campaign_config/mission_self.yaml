@@ -1,0 +1,2 @@
+mission: fuzz_campaign.yaml
+campaign: {runs: 1}

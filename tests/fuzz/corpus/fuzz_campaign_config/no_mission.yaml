@@ -1,0 +1,1 @@
+campaign: {runs: 1}
