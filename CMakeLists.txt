@@ -30,8 +30,7 @@ if(CBFNAV_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "CBFNAV_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in the libraries too
-endif()
+endif()  # tests/fuzz/CMakeLists.txt instruments the readers it fuzzes
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CbfnavDependencies)

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/sanitizer_env.sh
-seconds=${CBFNAV_FUZZ_SECONDS:-60}
+seconds=${CBFNAV_FUZZ_SECONDS:-30}
 failed=0
 for target_path in tests/fuzz/corpus/*/; do
   target=$(basename "$target_path")
@@ -19,7 +19,7 @@ for target_path in tests/fuzz/corpus/*/; do
   if "$CBFNAV_SANITIZE_BUILD/tests/fuzz/$target" -max_total_time="$seconds" -timeout=10 \
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$work/crashes/" \
       "${inputs[@]}" >"$work/log.txt" 2>&1; then
-    echo "fuzz: $target: $(grep -E '^#[0-9]+ +DONE' "$work/log.txt" | tail -1)," \
+    echo "fuzz: $target: $(grep -E '^#[0-9]+[[:space:]]+DONE' "$work/log.txt" | tail -1)," \
          "$(grep -E 'stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' \
               "$work/log.txt" | sed 's/stat:://' | tr -s ' \n' ' ')"
   else

@@ -5,9 +5,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/sanitizer_env.sh
+# Too slow under ASan for CI (1 to 10 min each on 2 cores, measured): whole flights, the camera
+# localization sweeps and Ipopt's randomized property sweeps. They run in Release;
+# CBFNAV_SANITIZE_SKIP= (empty) runs them here too.
+skip=${CBFNAV_SANITIZE_SKIP-'^(CameraSensingFlight|PaperSettings/IdealSensingFlight|PassthroughFlight)\.|^Localization\.(PositionErrorAgainstTruth|TargetDetectionRange)|^EveryBackend/PropertyTest\..*/ipopt'}
 bash scripts/setup.sh
 cmake -S . -B "$CBFNAV_SANITIZE_BUILD" -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCBFNAV_SANITIZE=ON -DCBFNAV_FUZZ=ON -DCBFNAV_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$CBFNAV_SANITIZE_BUILD" -j2
-ctest --test-dir "$CBFNAV_SANITIZE_BUILD" -j2 --output-on-failure "$@"
+ctest --test-dir "$CBFNAV_SANITIZE_BUILD" -j2 --output-on-failure ${skip:+-E "$skip"} "$@"

@@ -82,6 +82,7 @@ TEST_F(MissionTest, TakeOffClimbsBlindUntilTheBaseIsSeen) {
   EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
   EXPECT_EQ(c.u, Eigen::Vector3d(0.0, 0.0, -0.1));
   EXPECT_FALSE(c.filtered);
+  EXPECT_EQ(c.pose_loss, PoseLossResponse::kClimb);  // the log says what it flies
 }
 
 TEST_F(MissionTest, TakeOffCentresOverTheBaseUnderTheVcbfBelowTheTakeOffAltitude) {
@@ -293,6 +294,23 @@ TEST_F(MissionTest, HoveringBeforeTheDescentIsNotContact) {
   for (double t = 1.0; t < 3.0; t += 0.01) {  // never seen descending: no contact
     obs.t_s = t;
     EXPECT_EQ(mission_.Step(obs).thrust_scale, 1.0);
+  }
+}
+
+TEST_F(MissionTest, ArrivingStillSinkingThenCentringIsNotContact) {
+  GoTo(MissionPhase::kLanding);
+  // GIVEN the landing region reached 3 cm off the axis, still sinking at 0.06 m/s (> half the
+  // touchdown speed) from the landing phase
+  MissionObservation obs = InTarget(1.0, {0.03, 0.0, -0.36});
+  obs.v_D = {0.0, 0.0, 0.06};
+  ASSERT_EQ(mission_.Step(obs).phase, MissionPhase::kTouchdown);
+  // WHEN it stops sinking and hovers there for 2 s, centring (not yet within 1 cm)
+  for (double t = 1.01; t < 3.0; t += 0.01) {
+    obs = InTarget(t, {0.03, 0.0, -0.36});
+    const MissionCommand& c = mission_.Step(obs);
+    // THEN it holds the altitude with full thrust: only a commanded descent can end in contact
+    ASSERT_EQ(c.u.z(), 0.0);
+    ASSERT_EQ(c.thrust_scale, 1.0) << "at t = " << t;
   }
 }
 

@@ -6,6 +6,21 @@ set(fuzz_libs_fuzz_mission_config cbfnav::sim yaml-cpp)
 set(fuzz_libs_fuzz_campaign_config cbfnav::sim yaml-cpp)
 set(fuzz_libs_fuzz_qp_json cbfnav::solvers)
 
+# libFuzzer's coverage only in the readers (and what validates their results): instrumenting whole
+# libraries would slow every other test of the sanitizer build that shares these objects.
+if(CBFNAV_FUZZ)
+  foreach(source plant/yaml_fields.cc plant/sim_config.cc mission/mission_config.cc
+                 campaign/campaign.cc faults/fault_spec.cc)
+    if(EXISTS ${PROJECT_SOURCE_DIR}/sim/src/${source})
+      set_source_files_properties(${PROJECT_SOURCE_DIR}/sim/src/${source} TARGET_DIRECTORY cbfnav_sim
+                                  PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+    endif()
+  endforeach()
+  set_source_files_properties(
+    ${PROJECT_SOURCE_DIR}/solvers/src/qp_json.cc ${PROJECT_SOURCE_DIR}/solvers/src/qp_feasibility.cc
+    TARGET_DIRECTORY cbfnav_solvers PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
+
 foreach(name ${fuzz_targets})
   if(CBFNAV_FUZZ)
     add_executable(${name} ${name}.cc)
