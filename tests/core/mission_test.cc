@@ -199,16 +199,22 @@ TEST_F(MissionTest, LandingAbortsToTheFocusRegionWhenTheTargetIsLost) {
   GoTo(MissionPhase::kLanding);
   MissionObservation obs = InTarget(1.0, {0.0, 0.0, -1.0});
   mission_.Step(obs);
-  // WHEN the target pose is older than the timeout
+  // WHEN the target pose is older than the timeout: hold, still landing
   obs.t_s = 1.0 + mission_.params().pose_timeout_s + 0.01;
+  const MissionCommand& held = mission_.Step(obs);
+  EXPECT_EQ(held.phase, MissionPhase::kLanding);
+  EXPECT_EQ(held.pose_loss, PoseLossResponse::kHold);
+  EXPECT_EQ(held.u, Eigen::Vector3d::Zero());
+  // WHEN it is older than landing_loss_abort_s
+  obs.t_s = 1.0 + mission_.params().landing_loss_abort_s + 0.01;
   const MissionCommand& c = mission_.Step(obs);
   // THEN back to approaching, with the focus-altitude plane (the drone is below it: K2 = 0),
-  // holding until the target is seen again
+  // climbing (the pose is older than climb_after_s too) until the target is seen again
   EXPECT_EQ(c.phase, MissionPhase::kApproaching);
   EXPECT_EQ(mission_.dcbf_params().K3, 1.75);
   EXPECT_EQ(mission_.dcbf_params().K2, 0.0);
-  EXPECT_EQ(c.pose_loss, PoseLossResponse::kHold);
-  EXPECT_EQ(c.u, Eigen::Vector3d::Zero());
+  EXPECT_EQ(c.pose_loss, PoseLossResponse::kClimb);
+  EXPECT_LT(c.u.z(), 0.0);
 }
 
 TEST_F(MissionTest, TouchdownDescendsDetectsContactAndRampsTheThrustDown) {
@@ -386,7 +392,7 @@ TEST(NextPhase, WalksAllGuardCombinations) {
                                  MissionPhase::kTouchdown,   MissionPhase::kLanded};
   int visited = 0;
   for (MissionPhase phase : phases) {
-    for (int bits = 0; bits < (1 << 8); ++bits) {
+    for (int bits = 0; bits < (1 << 9); ++bits) {
       MissionGuardValues g;
       g.takeoff_altitude_m = 1.0;
       g.base_fresh = bits & 1;
@@ -397,6 +403,7 @@ TEST(NextPhase, WalksAllGuardCombinations) {
       g.thrust_ramp_done = bits & 32;
       g.altitude_over_base_m = (bits & 64) ? 1.2 : 0.8;
       g.outside_landing_funnel = bits & 128;
+      g.target_lost_in_landing = bits & 256;
       const MissionPhase next = NextPhase(phase, g);
       ++visited;
       switch (phase) {
@@ -411,10 +418,11 @@ TEST(NextPhase, WalksAllGuardCombinations) {
                     g.target_fresh && g.in_focus_region && g.heading_aligned);
           break;
         case MissionPhase::kLanding:
-          if (!g.target_fresh || g.outside_landing_funnel) {
+          if (g.target_lost_in_landing || g.outside_landing_funnel) {
             EXPECT_EQ(next, MissionPhase::kApproaching);
+          } else {
+            EXPECT_EQ(next == MissionPhase::kTouchdown, g.target_fresh && g.in_landing_region);
           }
-          else EXPECT_EQ(next == MissionPhase::kTouchdown, g.in_landing_region);
           break;
         case MissionPhase::kTouchdown:
           EXPECT_EQ(next == MissionPhase::kLanded, g.thrust_ramp_done);
@@ -428,7 +436,7 @@ TEST(NextPhase, WalksAllGuardCombinations) {
                   (phase == MissionPhase::kLanding && next == MissionPhase::kApproaching));
     }
   }
-  EXPECT_EQ(visited, 6 * 256);
+  EXPECT_EQ(visited, 6 * 512);
 }
 
 }  // namespace

@@ -113,7 +113,8 @@ TEST_P(DropoutBurst, HoldsOrClimbsOnTheImuAndStillLands) {
   EXPECT_EQ(RowAt(r, start).phase, phase);
   // Once the last pose is older than pose_timeout_s (plus the sensor's latency), the mission
   // responds as docs/mission.md says: take-off climbs, touchdown continues, the others hold
-  // (landing aborts to approaching first), and climb after climb_after_s.
+  // (landing too, aborting to approaching after landing_loss_abort_s), and climb after
+  // climb_after_s.
   const double timeout = s.autopilot.mission.pose_timeout_s + s.sim.pose_sensor.latency_s;
   std::map<PoseLossResponse, int> responses;
   for (const TrajectoryRow& row : r.rows) {
@@ -125,8 +126,8 @@ TEST_P(DropoutBurst, HoldsOrClimbsOnTheImuAndStillLands) {
       EXPECT_NE(row.pose_loss, PoseLossResponse::kNone) << "t = " << row.t_s;
     }
   }
-  if (phase == MissionPhase::kLanding) {
-    EXPECT_EQ(RowAt(r, start + 1.0).phase, MissionPhase::kApproaching);
+  if (phase == MissionPhase::kLanding) {  // holding, not yet aborted
+    EXPECT_EQ(RowAt(r, start + 0.9).phase, MissionPhase::kLanding);
   }
   if (phase == MissionPhase::kAscending || phase == MissionPhase::kApproaching ||
       phase == MissionPhase::kLanding) {

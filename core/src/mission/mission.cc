@@ -36,8 +36,8 @@ MissionPhase NextPhase(MissionPhase phase, const MissionGuardValues& g) {
                                                                        : phase;
     case MissionPhase::kLanding:
       // Abort to the focus region when the target is lost or the drone left the funnel.
-      if (!g.target_fresh || g.outside_landing_funnel) return MissionPhase::kApproaching;
-      return g.in_landing_region ? MissionPhase::kTouchdown : phase;
+      if (g.target_lost_in_landing || g.outside_landing_funnel) return MissionPhase::kApproaching;
+      return g.target_fresh && g.in_landing_region ? MissionPhase::kTouchdown : phase;
     case MissionPhase::kTouchdown:
       return g.thrust_ramp_done ? MissionPhase::kLanded : phase;
     case MissionPhase::kLanded:
@@ -73,6 +73,8 @@ MissionGuardValues Mission::EvaluateGuards(const MissionObservation& obs) {
   g.takeoff_altitude_m = params_.takeoff_altitude_m;
   g.base_fresh = IsFresh(obs.base, obs.t_s, params_.pose_timeout_s);
   g.target_fresh = IsFresh(obs.target, obs.t_s, params_.pose_timeout_s);
+  g.target_lost_in_landing = phase_ == MissionPhase::kLanding &&
+                             !IsFresh(obs.target, obs.t_s, params_.landing_loss_abort_s);
   if (g.base_fresh) g.altitude_over_base_m = -obs.base->pose.p_F_D().z();
   if (g.target_fresh) {
     const Eigen::Vector3d p_T_D = obs.target->pose.p_F_D();

@@ -32,6 +32,7 @@ std::string MissionParams::Validate() const {
       .InRange("land_detect_time_s", land_detect_time_s, 0.0, 10.0)
       .InRange("pose_timeout_s", pose_timeout_s, 1e-3, 10.0)
       .InRange("climb_after_s", climb_after_s, pose_timeout_s, 600.0)
+      .InRange("landing_loss_abort_s", landing_loss_abort_s, pose_timeout_s, 600.0)
       .message();
 }
 

@@ -48,6 +48,7 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Vector("v_max_mps", p->v_max_mps);
   f.Number("pose_timeout_s", &p->pose_timeout_s);
   f.Number("climb_after_s", &p->climb_after_s);
+  f.Number("landing_loss_abort_s", &p->landing_loss_abort_s);
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }

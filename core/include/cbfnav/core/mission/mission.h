@@ -76,6 +76,8 @@ struct MissionGuardValues {
   /// Landing: the drone is outside the funnel's ring (by funnel_abort_ratio), where the DCBF
   /// pushes it away from the target's axis.
   bool outside_landing_funnel = false;
+  /// Landing: no target pose newer than landing_loss_abort_s.
+  bool target_lost_in_landing = false;
   bool thrust_ramp_done = false;    ///< touchdown: the thrust has reached zero
 };
 
@@ -88,7 +90,7 @@ struct MissionGuardValues {
 ///  - take-off climbs on the IMU until the base is tracked (no pose needed to go up);
 ///  - ascending and approaching hold (zero velocity), and climb after climb_after_s to widen the
 ///    camera's footprint (up to max_altitude_m);
-///  - landing aborts to approaching, re-parameterizing the DCBF for the focus altitude from the
+///  - landing holds, and after landing_loss_abort_s aborts to approaching, re-parameterizing the DCBF for the focus altitude from the
 ///    last state, which lifts the drone back toward the focus region (it also aborts when the
 ///    drone has drifted outside the landing funnel's ring, where the DCBF pushes outward);
 ///  - touchdown is committed and needs no pose.

@@ -58,6 +58,9 @@ struct MissionParams {
   // Pose loss.
   double pose_timeout_s = 0.25;  ///< a pose older than this is not flown on, s
   double climb_after_s = 1.0;    ///< pose missing this long: climb to reacquire, s
+  /// Landing holds this long without a fresh target pose before it aborts, s: near the bottom of
+  /// the funnel a gust's tilt can take the marker out of the frame for a few frames.
+  double landing_loss_abort_s = 1.0;
 
   /// Empty when valid, otherwise the first bad field, its value and the expected range.
   std::string Validate() const;
