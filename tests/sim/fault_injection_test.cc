@@ -1,33 +1,23 @@
 // The fault machinery on its own: the `faults:` config section and its errors, and each
 // decorator (pose source, IMU, QP backend) injecting exactly what the spec asks for.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "cbfnav/sim/faults/faulty_imu.h"
 #include "cbfnav/sim/faults/faulty_pose_source.h"
 #include "cbfnav/sim/faults/faulty_qp_solver.h"
 #include "cbfnav/sim/mission/mission_config.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
+#include "mission_config_error.h"
 
 namespace cbfnav::sim {
 namespace {
 
 using ::testing::HasSubstr;
-
-const std::string kConfigs = std::string(CBFNAV_SOURCE_DIR) + "/configs";
-
-std::string ErrorOf(const std::string& yaml) {
-  try {
-    ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigs);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 TEST(FaultConfig, ReadsEveryKey) {
   const MissionScenario s = ParseMissionScenario(R"(
@@ -51,7 +41,8 @@ faults:
   backend_timeout_probability: 0.1
   backend_failures: [{start_s: 9, duration_s: 3}]
   fallback_failure_probability: 0.5
-)", "test.yaml", kConfigs);
+)",
+                                                 "test.yaml", kConfigsDir);
   const FaultSpec& f = s.faults;
   EXPECT_EQ(f.frame_drop_probability, 0.1);
   ASSERT_EQ(f.dropout_bursts.size(), 2u);
@@ -80,7 +71,7 @@ faults:
 
 TEST(FaultConfig, FallbackDefaultsToAnalyticOnlyWithFaultsAndWhenNotGiven) {
   const auto fallback_of = [](const std::string& yaml) {
-    return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigs)
+    return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir)
         .filter_options.fallback_backend;
   };
   EXPECT_EQ(fallback_of(""), "");
@@ -93,33 +84,40 @@ TEST(FaultConfig, FallbackDefaultsToAnalyticOnlyWithFaultsAndWhenNotGiven) {
 }
 
 TEST(FaultConfig, BadInputNamesTheKeyTheValueAndTheRange) {
-  EXPECT_THAT(ErrorOf("faults: {frame_drop_probability: 1.5}"),
-              HasSubstr("test.yaml: faults.frame_drop_probability = 1.5: expected a number in [0, 1]"));
-  EXPECT_THAT(ErrorOf("faults: {frame_drop_probability: often}"),
+  EXPECT_THAT(
+      MissionConfigError("faults: {frame_drop_probability: 1.5}"),
+      HasSubstr("test.yaml: faults.frame_drop_probability = 1.5: expected a number in [0, 1]"));
+  EXPECT_THAT(MissionConfigError("faults: {frame_drop_probability: often}"),
               HasSubstr("faults.frame_drop_probability = often: expected a number"));
-  EXPECT_THAT(ErrorOf("faults: {late_frame_delay_s: 0}"),
+  EXPECT_THAT(MissionConfigError("faults: {late_frame_delay_s: 0}"),
               HasSubstr("faults.late_frame_delay_s = 0: expected a number in [0.001, 0.4]"));
-  EXPECT_THAT(ErrorOf("faults: {outlier_rotation_deg: 270}"),
+  EXPECT_THAT(MissionConfigError("faults: {outlier_rotation_deg: 270}"),
               HasSubstr("faults.outlier_rotation_deg = 270: expected degrees in [0, 180]"));
-  EXPECT_THAT(ErrorOf("faults: {dropout_bursts: [{start_s: 1, duration_s: -1}]}"),
-              HasSubstr("faults.dropout_bursts[0].duration_s = -1: expected a number in [0, 3600]"));
-  EXPECT_THAT(ErrorOf("faults: {dropout_bursts: [{start_s: 1, length_s: 1}]}"),
+  EXPECT_THAT(
+      MissionConfigError("faults: {dropout_bursts: [{start_s: 1, duration_s: -1}]}"),
+      HasSubstr("faults.dropout_bursts[0].duration_s = -1: expected a number in [0, 3600]"));
+  EXPECT_THAT(MissionConfigError("faults: {dropout_bursts: [{start_s: 1, length_s: 1}]}"),
               HasSubstr("faults.dropout_bursts[0].length_s: unknown key"));
-  EXPECT_THAT(ErrorOf("faults: {dropout_bursts: 3}"),
-              HasSubstr("faults.dropout_bursts = 3: expected a list of {start_s, duration_s} maps"));
-  EXPECT_THAT(ErrorOf("faults: {outliers_at_s: [1, soon]}"),
+  EXPECT_THAT(
+      MissionConfigError("faults: {dropout_bursts: 3}"),
+      HasSubstr("faults.dropout_bursts = 3: expected a list of {start_s, duration_s} maps"));
+  EXPECT_THAT(MissionConfigError("faults: {outliers_at_s: [1, soon]}"),
               HasSubstr("faults.outliers_at_s = [1, soon]: expected a list of times in s"));
-  EXPECT_THAT(ErrorOf("faults: {nan_imu_at_s: [-2]}"),
+  EXPECT_THAT(MissionConfigError("faults: {nan_imu_at_s: [-2]}"),
               HasSubstr("faults.nan_imu_at_s[0] = -2: expected a number in [0, 36000]"));
-  EXPECT_THAT(ErrorOf("faults: {drop: 0.1}"),
+  EXPECT_THAT(MissionConfigError("faults: {drop: 0.1}"),
               HasSubstr("faults.drop: unknown key (known: frame_drop_probability,"));
-  EXPECT_THAT(ErrorOf("faults: [1, 2]"), HasSubstr("faults = [1, 2]: expected a map of keys"));
-  EXPECT_THAT(ErrorOf("faults: {backend_failure_probability: 0.7, backend_timeout_probability: 0.5}"),
+  EXPECT_THAT(MissionConfigError("faults: [1, 2]"),
+              HasSubstr("faults = [1, 2]: expected a map of keys"));
+  EXPECT_THAT(MissionConfigError(
+                  "faults: {backend_failure_probability: 0.7, backend_timeout_probability: 0.5}"),
               HasSubstr("backend_failure_probability + backend_timeout_probability <= 1"));
-  EXPECT_THAT(ErrorOf("faults: {fallback_failure_probability: 0.5}\nfilter: {fallback_backend: ''}"),
+  EXPECT_THAT(MissionConfigError(
+                  "faults: {fallback_failure_probability: 0.5}\nfilter: {fallback_backend: ''}"),
               HasSubstr("faults.fallback_failure_probability = 0.5"));
-  EXPECT_THAT(ErrorOf("faults: {backend_failure_probability: 0.5}\nfilter: {name: passthrough}"),
-              HasSubstr("backend faults need filter.name = cbf_qp"));
+  EXPECT_THAT(
+      MissionConfigError("faults: {backend_failure_probability: 0.5}\nfilter: {name: passthrough}"),
+      HasSubstr("backend faults need filter.name = cbf_qp"));
 }
 
 // A pose source that delivers, at 100 Hz without latency, both frames seen at a fixed pose.

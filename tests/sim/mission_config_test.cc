@@ -1,33 +1,22 @@
 // Mission files: the shipped settings load with the paper's values, and bad input is an error
 // that names the file, the key, the value and what was expected.
-#include <numbers>
-#include <string>
+#include "cbfnav/sim/mission/mission_config.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "cbfnav/sim/mission/mission_config.h"
+#include <numbers>
+#include <string>
+
+#include "mission_config_error.h"
 
 namespace cbfnav::sim {
 namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kConfigs = std::string(CBFNAV_SOURCE_DIR) + "/configs";
-
-// The snippet's error, in a scenario that senses with the ideal sensor unless it says otherwise.
-std::string ErrorOf(const std::string& yaml) {
-  try {
-    ParseMissionScenario(yaml.find("sensing") == std::string::npos ? "sensing: ideal\n" + yaml : yaml,
-                         "test.yaml", kConfigs);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(MissionConfig, TheSettingsCarryThePapersValues) {
-  const MissionScenario s1 = LoadMissionScenario(kConfigs + "/setting1.yaml");
+  const MissionScenario s1 = LoadMissionScenario(kConfigsDir + "/setting1.yaml");
   EXPECT_EQ(s1.name, "setting1");
   EXPECT_EQ(s1.sim.world.p_W_T_m, Eigen::Vector3d(1.1, -0.1, -0.07));
   EXPECT_NEAR(s1.sim.world.target_yaw_rad, -std::numbers::pi / 2.0, 1e-12);
@@ -38,7 +27,7 @@ TEST(MissionConfig, TheSettingsCarryThePapersValues) {
   EXPECT_EQ(s1.sim.wind.mean_speed_mps, 5.0);
   EXPECT_EQ(s1.camera.base_layout.frame, "W");
   EXPECT_EQ(s1.camera.target_layout.frame, "T");
-  const MissionScenario s2 = LoadMissionScenario(kConfigs + "/setting2.yaml");
+  const MissionScenario s2 = LoadMissionScenario(kConfigsDir + "/setting2.yaml");
   EXPECT_EQ(s2.sim.world.p_W_T_m, Eigen::Vector3d(-1.0, -0.5, -0.07));
   EXPECT_EQ(s2.autopilot.mission.u_D_apriori, Eigen::Vector3d(-1.0, 0.0, 0.0));
   // R_W^T2's first column is [-0.76, 0.65]: a yaw of 139.46 degrees
@@ -47,31 +36,32 @@ TEST(MissionConfig, TheSettingsCarryThePapersValues) {
 }
 
 TEST(MissionConfig, BadInputNamesTheKey) {
-  EXPECT_THAT(ErrorOf("mission: {focus_altitude_m: 0.2}"),
+  EXPECT_THAT(MissionConfigError("mission: {focus_altitude_m: 0.2}"),
               HasSubstr("test.yaml: mission.focus_altitude_m = 0.2: expected a number in [0.35"));
-  EXPECT_THAT(ErrorOf("mission: {theta_f_deg: 200}"),
+  EXPECT_THAT(MissionConfigError("mission: {theta_f_deg: 200}"),
               HasSubstr("mission.theta_f_deg = 200: expected degrees in [1, 179]"));
-  EXPECT_THAT(ErrorOf("mission: {alpha_v_per_s: fast}"),
+  EXPECT_THAT(MissionConfigError("mission: {alpha_v_per_s: fast}"),
               HasSubstr("mission.alpha_v_per_s = fast: expected a number"));
-  EXPECT_THAT(ErrorOf("mission: {u_D_apriori_mps: [1, 0]}"),
+  EXPECT_THAT(MissionConfigError("mission: {u_D_apriori_mps: [1, 0]}"),
               HasSubstr("mission.u_D_apriori_mps = [1, 0]: expected a list of 3 numbers"));
-  EXPECT_THAT(ErrorOf("mision: {}"), HasSubstr("mision: unknown key"));
-  EXPECT_THAT(ErrorOf("mission: {K4: 1}"), HasSubstr("mission.K4: unknown key"));
-  EXPECT_THAT(ErrorOf("sensing: sonar"), HasSubstr("sensing = sonar: expected one of camera, ideal"));
-  EXPECT_THAT(ErrorOf("controller: {preset: fast}"),
+  EXPECT_THAT(MissionConfigError("mision: {}"), HasSubstr("mision: unknown key"));
+  EXPECT_THAT(MissionConfigError("mission: {K4: 1}"), HasSubstr("mission.K4: unknown key"));
+  EXPECT_THAT(MissionConfigError("sensing: sonar"),
+              HasSubstr("sensing = sonar: expected one of camera, ideal"));
+  EXPECT_THAT(MissionConfigError("controller: {preset: fast}"),
               HasSubstr("controller.preset = fast: expected one of paper, tuned"));
-  EXPECT_THAT(ErrorOf("camera: {intrinsics: no_such_camera.yaml}"),
-              HasSubstr("camera.intrinsics: " + kConfigs + "/no_such_camera.yaml"));
-  EXPECT_THAT(ErrorOf("sensing: camera"),
+  EXPECT_THAT(MissionConfigError("camera: {intrinsics: no_such_camera.yaml}"),
+              HasSubstr("camera.intrinsics: " + kConfigsDir + "/no_such_camera.yaml"));
+  EXPECT_THAT(MissionConfigError("sensing: camera"),
               HasSubstr("camera.base_layout and target_layout: both marker layout files"));
-  EXPECT_THAT(ErrorOf("world: {ground_depth_m: -1}"), HasSubstr("ground_depth_m"));
-  EXPECT_THAT(ErrorOf("run: {max_time_s: 0}"), HasSubstr("run.max_time_s = 0"));
-  EXPECT_THAT(ErrorOf("mission: [1, 2"), HasSubstr("not valid YAML"));
+  EXPECT_THAT(MissionConfigError("world: {ground_depth_m: -1}"), HasSubstr("ground_depth_m"));
+  EXPECT_THAT(MissionConfigError("run: {max_time_s: 0}"), HasSubstr("run.max_time_s = 0"));
+  EXPECT_THAT(MissionConfigError("mission: [1, 2"), HasSubstr("not valid YAML"));
 }
 
 TEST(MissionConfig, AnUnknownFilterOrBackendIsAnErrorWhenTheMissionIsBuilt) {
   MissionScenario s =
-      ParseMissionScenario("sensing: ideal\nfilter: {backend: gurobi}", "test.yaml", kConfigs);
+      ParseMissionScenario("sensing: ideal\nfilter: {backend: gurobi}", "test.yaml", kConfigsDir);
   s.max_time_s = 0.01;
   EXPECT_THROW(MissionSimulation(s).Run(), std::invalid_argument);
 }
