@@ -12,6 +12,8 @@ namespace {
 
 struct Backend {
   std::string_view id;
+  /// Whether two objects of this backend may solve at the same time on two threads.
+  bool thread_safe;
   std::unique_ptr<QpSolver> (*make)(const SolverOptionMap& options);
 };
 
@@ -22,11 +24,24 @@ std::unique_ptr<QpSolver> Make(const SolverOptionMap& options) {
 }
 
 // THE table of backends: adding one is its header and sources plus one line here.
+// Ipopt is not thread-safe: Debian's 3.11.9 solves its linear systems with the sequential MUMPS,
+// whose global state two concurrent solves corrupt (upstream guards it only from 3.14 on).
 constexpr std::array kBackends = {
-    Backend{AnalyticQpSolver::kId, &Make<AnalyticQpSolver>},
-    Backend{IpoptQpSolver::kId, &Make<IpoptQpSolver>},
-    Backend{NloptQpSolver::kId, &Make<NloptQpSolver>},
+    Backend{AnalyticQpSolver::kId, true, &Make<AnalyticQpSolver>},
+    Backend{IpoptQpSolver::kId, false, &Make<IpoptQpSolver>},
+    Backend{NloptQpSolver::kId, true, &Make<NloptQpSolver>},
 };
+
+const Backend& Find(std::string_view id) {
+  for (const Backend& backend : kBackends) {
+    if (backend.id == id) return backend;
+  }
+  std::string known;
+  for (const Backend& backend : kBackends) {
+    known += (known.empty() ? "" : ", ") + std::string(backend.id);
+  }
+  throw std::invalid_argument("unknown QP backend '" + std::string(id) + "'; known: " + known);
+}
 
 }  // namespace
 
@@ -36,15 +51,10 @@ std::vector<std::string> KnownQpSolverIds() {
   return ids;
 }
 
+bool IsQpSolverThreadSafe(std::string_view id) { return Find(id).thread_safe; }
+
 std::unique_ptr<QpSolver> MakeQpSolver(std::string_view id, const SolverOptionMap& options) {
-  for (const Backend& backend : kBackends) {
-    if (backend.id == id) return backend.make(options);
-  }
-  std::string known;
-  for (const Backend& backend : kBackends) {
-    known += (known.empty() ? "" : ", ") + std::string(backend.id);
-  }
-  throw std::invalid_argument("unknown QP backend '" + std::string(id) + "'; known: " + known);
+  return Find(id).make(options);
 }
 
 }  // namespace cbfnav::solvers

@@ -29,6 +29,15 @@ TEST(QpSolverRegistry, KnowsTheThreeBackendsInRegistrationOrder) {
   for (const std::string& id : KnownQpSolverIds()) EXPECT_EQ(MakeQpSolver(id)->id(), id);
 }
 
+// Debian's Ipopt 3.11.9 with the sequential MUMPS corrupts the heap when two solves run at once;
+// the campaign runner reads this flag to fly such a backend in worker processes instead.
+TEST(QpSolverRegistry, KnowsWhichBackendsAreThreadSafe) {
+  EXPECT_TRUE(IsQpSolverThreadSafe("analytic"));
+  EXPECT_FALSE(IsQpSolverThreadSafe("ipopt"));
+  EXPECT_TRUE(IsQpSolverThreadSafe("nlopt"));
+  EXPECT_THROW(IsQpSolverThreadSafe("bogus"), std::invalid_argument);
+}
+
 TEST(QpSolverRegistry, UnknownIdListsTheKnownOnes) {
   EXPECT_EQ(MakeError("bogus", {}), "unknown QP backend 'bogus'; known: analytic, ipopt, nlopt");
 }

@@ -19,6 +19,11 @@ using SolverOptionMap = std::map<std::string, std::string>;
 /// The ids of all registered backends, in registration order.
 std::vector<std::string> KnownQpSolverIds();
 
+/// Whether objects of backend `id` may solve concurrently on different threads (each thread its
+/// own object). A campaign flies a backend that is not in worker processes instead of threads.
+/// Throws std::invalid_argument for an unknown id (the message lists the known ids).
+bool IsQpSolverThreadSafe(std::string_view id);
+
 /// Creates the backend registered as `id` with `options`.
 /// Throws std::invalid_argument for an unknown id (the message lists the known ids) or for
 /// invalid options (the message names the key).
