@@ -85,10 +85,11 @@ nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::Miss
     switches.push_back({{"t_s", s.t_s},
                         {"from", core::ToString(s.from)},
                         {"to", core::ToString(s.to)},
+                        {"site", core::ToString(s.site)},
                         {"K1", s.dcbf.K1},
                         {"K2", s.dcbf.K2},
                         {"K3", s.dcbf.K3},
-                        {"p_T_D_m", Vector(s.p_T_D)}});
+                        {"p_site_D_m", Vector(s.p_site_D)}});
   }
   nlohmann::json touchdown = nullptr;
   if (r.touchdown) {
@@ -130,6 +131,7 @@ nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::Miss
        {{"theta_f_deg", scenario.autopilot.mission.vcbf.theta_f_rad * 180.0 / std::numbers::pi},
         {"p_D_C_m", Vector(scenario.autopilot.mission.vcbf.p_D_C)}}},
       {"switches", switches},
+      {"switches_dropped", r.switches_dropped},
       {"min_h_v", r.min_h_v},
       {"min_h_d", r.min_h_d},
       {"phase_time_s", r.phase_time_s},
@@ -146,7 +148,7 @@ nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::Miss
       {"poses_invalid", r.poses_invalid},
       {"poses_out_of_order", r.poses_out_of_order},
       {"imu_samples_rejected", r.imu_samples_rejected},
-      {"nonfinite_motor_commands", r.nonfinite_motor_commands},
+      {"rotor_command_replacements", r.rotor_command_replacements},
       {"faults_injected", faults},
       {"fallback_backend", scenario.filter_options.fallback_backend},
       {"fallback_events", r.fallback_events},

@@ -55,9 +55,29 @@ TEST(Autopilot, BrokenSensorDataNeverReachesTheMotors) {
     pose.base.p_D_F = Eigen::Vector3d(NAN, 0.0, 1.0);
     autopilot.OnPose(pose);
     const AutopilotOutput& out = autopilot.Step(0.001 * k, 0.001);
-    ASSERT_TRUE(out.rotor_speed_radps.allFinite()) << k;
+    // Every stage held on its own: the last line of defence at the motors never fired.
+    ASSERT_FALSE(out.rotor_command_replaced) << k;
     ASSERT_TRUE(out.v_des_i.allFinite()) << k;
   }
+  EXPECT_EQ(autopilot.rotor_command_replacements(), 0);
+}
+
+TEST(SafeRotorSpeeds, NeverTurnsTheMotorsOffInTheAir) {
+  const Eigen::Vector4d last(500.0, 510.0, 505.0, 495.0);
+  const Eigen::Vector4d hover(480.0, 480.0, 480.0, 480.0);
+  RotorCommand usable;
+  usable.speed_radps = Eigen::Vector4d::Constant(450.0);
+  EXPECT_EQ(SafeRotorSpeeds(usable, &last, hover), usable.speed_radps);
+  // A non-finite mixer output: the last usable speeds
+  RotorCommand nan_speeds;
+  nan_speeds.speed_radps << 500.0, NAN, 500.0, 500.0;
+  EXPECT_EQ(SafeRotorSpeeds(nan_speeds, &last, hover), last);
+  // The mixer's own answer to a non-finite request is zero thrust: not usable in the air either
+  RotorCommand zeroed;
+  zeroed.input_invalid = true;
+  EXPECT_EQ(SafeRotorSpeeds(zeroed, &last, hover), last);
+  // Before any usable command: the level hover
+  EXPECT_EQ(SafeRotorSpeeds(zeroed, nullptr, hover), hover);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
-// The mission's phase machine: one GIVEN / WHEN / THEN test per transition, a walk over all guard
-// combinations, the frame handover at detection, and pose loss in every phase.
+// The mission's phase machine: one GIVEN / WHEN / THEN test per transition, a hand-written
+// transition table, the frame handover at detection, and pose loss in every phase.
 #include <cmath>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -58,11 +60,20 @@ class MissionTest : public ::testing::Test {
     return obs;
   }
 
+  // Steps `frames` camera frames (30 Hz) from t at p_W_D, seeing the target in each; returns the
+  // last command.
+  MissionCommand SeeTarget(double t, const Eigen::Vector3d& p_W_D, int frames) {
+    MissionCommand c;
+    for (int k = 0; k < frames; ++k) c = mission_.Step(At(t + k / 30.0, p_W_D, 0.0, true));
+    return c;
+  }
+
   // Drives the mission into `phase` through its real transitions.
   void GoTo(MissionPhase phase) {
     mission_.Step(At(0.0, {0.0, 0.0, -1.2}));  // take-off -> ascending
     if (phase == MissionPhase::kAscending) return;
-    mission_.Step(At(0.1, {0.6, 0.0, -1.2}, 0.0, true));  // -> approaching
+    // -> approaching after switch_min_frames frames; the target is 24 degrees off the axis
+    SeeTarget(0.01, {0.6, 0.0, -1.2}, mission_.params().switch_min_frames);
     if (phase == MissionPhase::kApproaching) return;
     mission_.Step(InTarget(0.2, {0.03, 0.0, -1.75}, 2.0 * kDeg));  // -> landing
     if (phase == MissionPhase::kLanding) return;
@@ -126,18 +137,19 @@ TEST_F(MissionTest, AscendingAtTheConeEdgeSlowsAndClimbs) {
 TEST_F(MissionTest, DetectionHandsOverToTheTargetFrameWithThePaperSwitchingRule) {
   GoTo(MissionPhase::kAscending);
   // GIVEN ascending at 1.2 m over the base, 0.6 m along W's x axis
-  // WHEN the target comes into view
-  const MissionCommand& c = mission_.Step(At(1.0, {0.6, 0.0, -1.2}, 0.0, true));
+  // WHEN the target comes into view, for switch_min_frames (5) frames
+  const MissionCommand c = SeeTarget(1.0, {0.6, 0.0, -1.2}, 5);
   // THEN the mission is in the target frame, with the DCBF set from the switching state:
   // p_T = (R_W^T)^T (p_W_D - p_W^T) = [[0,-1,0],[1,0,0],[0,0,1]] [-0.5, 0.1, -1.13]
   //     = [-0.1, -0.5, -1.13]; below the 1.75 m focus altitude, so K2 = 0 and
   // K1 = 1 / (0.1^2 + 0.5^2) = 3.846.
   EXPECT_TRUE(c.switched);
   EXPECT_EQ(c.phase, MissionPhase::kApproaching);
+  EXPECT_EQ(c.site, LandingSite::kTarget);
   EXPECT_EQ(c.frame, VelocityFrame::kTarget);
   EXPECT_EQ(c.heading_frame, HeadingFrame::kTarget);
   const PhaseSwitch& s = mission_.switches().back();
-  EXPECT_NEAR((s.p_T_D - Eigen::Vector3d(-0.1, -0.5, -1.13)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((s.p_site_D - Eigen::Vector3d(-0.1, -0.5, -1.13)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(s.dcbf.K1, 1.0 / 0.26, 1e-9);
   EXPECT_EQ(s.dcbf.K2, 0.0);
   EXPECT_EQ(s.dcbf.K3, 1.75);
@@ -147,9 +159,28 @@ TEST_F(MissionTest, DetectionHandsOverToTheTargetFrameWithThePaperSwitchingRule)
   EXPECT_LT(c.u.z(), 0.0);
 }
 
+TEST_F(MissionTest, OneDetectionDoesNotCommitTheDrone) {
+  GoTo(MissionPhase::kAscending);
+  // GIVEN the target seen in 4 frames (one fewer than switch_min_frames), then lost
+  EXPECT_EQ(SeeTarget(1.0, {0.6, 0.0, -1.2}, 4).phase, MissionPhase::kAscending);
+  EXPECT_EQ(mission_.Step(At(1.5, {0.6, 0.0, -1.2})).phase, MissionPhase::kAscending);
+  // WHEN it is seen again THEN the count starts over: 4 more frames are not enough either
+  EXPECT_EQ(SeeTarget(2.0, {0.6, 0.0, -1.2}, 4).phase, MissionPhase::kAscending);
+  EXPECT_EQ(SeeTarget(2.2, {0.6, 0.0, -1.2}, 1).phase, MissionPhase::kApproaching);
+}
+
+TEST_F(MissionTest, ATargetAtTheEdgeOfTheViewWaitsUntilItIsInward) {
+  GoTo(MissionPhase::kAscending);
+  // GIVEN the drone at 0.3 m along x, 1.2 m above the base: the target's origin is at
+  // [0.8, -0.1, 1.13] from D, atan(0.806 / 1.13) = 35.5 degrees off the axis (bound: 25)
+  EXPECT_EQ(SeeTarget(1.0, {0.3, 0.0, -1.2}, 30).phase, MissionPhase::kAscending);
+  // WHEN flying on brings it to 24 degrees (0.6 m along x) THEN it switches
+  EXPECT_EQ(SeeTarget(2.0, {0.6, 0.0, -1.2}, 1).phase, MissionPhase::kApproaching);
+}
+
 TEST_F(MissionTest, DetectionAboveTheFocusAltitudeRaisesTheFunnel) {
   GoTo(MissionPhase::kAscending);
-  const MissionCommand& c = mission_.Step(At(1.0, {0.6, 0.0, -2.07}, 0.0, true));
+  const MissionCommand c = SeeTarget(1.0, {0.6, 0.0, -2.07}, 5);
   // p_T.z = -2.07 + 0.07 = -2.0: K2 = -e (-2.0 + 1.75) = 0.25 e, and h_d = 0 at the peak.
   EXPECT_EQ(c.phase, MissionPhase::kApproaching);
   EXPECT_NEAR(mission_.dcbf_params().K2, 0.25 * std::numbers::e, 1e-9);
@@ -199,22 +230,30 @@ TEST_F(MissionTest, LandingAbortsToTheFocusRegionWhenTheTargetIsLost) {
   GoTo(MissionPhase::kLanding);
   MissionObservation obs = InTarget(1.0, {0.0, 0.0, -1.0});
   mission_.Step(obs);
-  // WHEN the target pose is older than the timeout: hold, still landing
+  // WHEN the target pose is older than the timeout: the landing goes on, filtered, on the
+  // IMU-propagated pose (here the same pose: the test's drone does not move)
   obs.t_s = 1.0 + mission_.params().pose_timeout_s + 0.01;
-  const MissionCommand& held = mission_.Step(obs);
-  EXPECT_EQ(held.phase, MissionPhase::kLanding);
-  EXPECT_EQ(held.pose_loss, PoseLossResponse::kHold);
-  EXPECT_EQ(held.u, Eigen::Vector3d::Zero());
+  const MissionCommand& propagated = mission_.Step(obs);
+  EXPECT_EQ(propagated.phase, MissionPhase::kLanding);
+  EXPECT_EQ(propagated.pose_loss, PoseLossResponse::kPropagated);
+  EXPECT_TRUE(propagated.filtered);
+  EXPECT_GT(propagated.u.z(), 0.0);
   // WHEN it is older than landing_loss_abort_s
   obs.t_s = 1.0 + mission_.params().landing_loss_abort_s + 0.01;
   const MissionCommand& c = mission_.Step(obs);
   // THEN back to approaching, with the focus-altitude plane (the drone is below it: K2 = 0),
-  // climbing (the pose is older than climb_after_s too) until the target is seen again
+  // climbing toward it on the propagated pose
   EXPECT_EQ(c.phase, MissionPhase::kApproaching);
   EXPECT_EQ(mission_.dcbf_params().K3, 1.75);
   EXPECT_EQ(mission_.dcbf_params().K2, 0.0);
-  EXPECT_EQ(c.pose_loss, PoseLossResponse::kClimb);
+  EXPECT_EQ(c.pose_loss, PoseLossResponse::kPropagated);
   EXPECT_LT(c.u.z(), 0.0);
+  // WHEN the pose is older than pose_trust_s THEN it climbs to reacquire
+  obs.t_s = 1.0 + mission_.params().pose_trust_s + 0.01;
+  const MissionCommand& climb = mission_.Step(obs);
+  EXPECT_EQ(climb.pose_loss, PoseLossResponse::kClimb);
+  EXPECT_FALSE(climb.filtered);
+  EXPECT_EQ(climb.u, Eigen::Vector3d(0.0, 0.0, -0.1));
 }
 
 TEST_F(MissionTest, TouchdownDescendsDetectsContactAndRampsTheThrustDown) {
@@ -320,37 +359,178 @@ TEST_F(MissionTest, ArrivingStillSinkingThenCentringIsNotContact) {
   }
 }
 
-TEST_F(MissionTest, PoseLossInAscendingHoldsThenClimbsUpToTheCeiling) {
+TEST_F(MissionTest, PoseLossInAscendingFliesOnThePropagatedPoseThenClimbsUpToTheCeiling) {
   GoTo(MissionPhase::kAscending);
   MissionObservation obs = At(1.0, {0.3, 0.0, -1.2});
   mission_.Step(obs);
   const MissionParams& p = mission_.params();
+  // Not fresh but trusted: the VCBF still filters the a-priori velocity on the propagated pose
   obs.t_s = 1.0 + p.pose_timeout_s + 0.01;
-  EXPECT_EQ(mission_.Step(obs).pose_loss, PoseLossResponse::kHold);
-  EXPECT_EQ(mission_.Step(obs).u, Eigen::Vector3d::Zero());
-  obs.t_s = 1.0 + p.climb_after_s + 0.01;
+  const MissionCommand& propagated = mission_.Step(obs);
+  EXPECT_EQ(propagated.pose_loss, PoseLossResponse::kPropagated);
+  EXPECT_TRUE(propagated.filtered);
+  EXPECT_NEAR(propagated.u.x(), 0.1, 1e-9);
+  // Past the trust: climb at the box's limit, unfiltered
+  obs.t_s = 1.0 + p.pose_trust_s + 0.01;
   const MissionCommand& climb = mission_.Step(obs);
   EXPECT_EQ(climb.pose_loss, PoseLossResponse::kClimb);
   EXPECT_EQ(climb.u, Eigen::Vector3d(0.0, 0.0, -0.1));
   EXPECT_EQ(climb.phase, MissionPhase::kAscending);
-  // At the ceiling it holds instead
-  obs = At(5.0, {0.3, 0.0, -p.max_altitude_m - 0.1});
+  // Within 5 cm of the ceiling the climb slows (ceiling gain 1/s) ...
+  obs = At(5.0, {0.3, 0.0, -(p.max_altitude_m - 0.05)});
   mission_.Step(obs);
-  obs.t_s = 5.0 + p.climb_after_s + 0.01;
-  EXPECT_EQ(mission_.Step(obs).pose_loss, PoseLossResponse::kHold);
+  obs.t_s = 5.0 + p.pose_trust_s + 0.01;
+  EXPECT_NEAR(mission_.Step(obs).u.z(), -0.05, 1e-9);
+  // ... and at or above it the drone holds: the climb bound is zero
+  obs = At(10.0, {0.3, 0.0, -p.max_altitude_m - 0.1});
+  mission_.Step(obs);
+  obs.t_s = 10.0 + p.pose_trust_s + 0.01;
+  const MissionCommand& capped = mission_.Step(obs);
+  EXPECT_EQ(capped.pose_loss, PoseLossResponse::kHold);
+  EXPECT_EQ(capped.u, Eigen::Vector3d::Zero());
 }
 
-TEST_F(MissionTest, PoseLossInApproachingHoldsThenClimbs) {
+TEST_F(MissionTest, PoseLossInApproachingFliesOnThenClimbs) {
   GoTo(MissionPhase::kApproaching);
   MissionObservation obs = InTarget(1.0, {0.3, 0.0, -1.5});
   mission_.Step(obs);
+  // Trusted: toward the focus point (x < 0, back over the target), filtered
   obs.t_s = 1.0 + mission_.params().pose_timeout_s + 0.01;
-  EXPECT_EQ(mission_.Step(obs).u, Eigen::Vector3d::Zero());
-  obs.t_s = 1.0 + mission_.params().climb_after_s + 0.01;
+  const MissionCommand& propagated = mission_.Step(obs);
+  EXPECT_EQ(propagated.pose_loss, PoseLossResponse::kPropagated);
+  EXPECT_LT(propagated.u.x(), 0.0);
+  obs.t_s = 1.0 + mission_.params().pose_trust_s + 0.01;
   const MissionCommand& c = mission_.Step(obs);
   EXPECT_EQ(c.phase, MissionPhase::kApproaching);
   EXPECT_EQ(c.pose_loss, PoseLossResponse::kClimb);
   EXPECT_EQ(c.u, Eigen::Vector3d(0.0, 0.0, -0.1));
+}
+
+TEST_F(MissionTest, TheCeilingBoundsTheFilteredClimbToo) {
+  GoTo(MissionPhase::kAscending);
+  const MissionParams& p = mission_.params();
+  // GIVEN the camera at the cone's edge (as in AscendingAtTheConeEdgeSlowsAndClimbs), where the
+  // VCBF asks for a climb, but 2 cm below the ceiling
+  const double altitude = p.max_altitude_m - 0.02;
+  const double edge_x = (altitude - 0.1) * std::tan(25.0 * kDeg) + 0.1;
+  const MissionCommand& c = mission_.Step(At(1.0, {edge_x, 0.0, -altitude}));
+  // THEN the climb is at most ceiling_gain * 0.02 m = 0.02 m/s (z-down: u_z >= -0.02)
+  EXPECT_TRUE(c.filtered);
+  EXPECT_NEAR(c.altitude_m, altitude, 1e-12);
+  EXPECT_GE(c.u.z(), -0.02 - 1e-12);
+  EXPECT_LE(c.u.x(), 0.1);
+}
+
+TEST_F(MissionTest, TakeOffClimbsBlindOnlyUpToTheCeiling) {
+  // GIVEN no base seen yet, the IMU says the drone has climbed to the ceiling
+  MissionObservation obs;
+  obs.t_s = 0.0;
+  obs.climb_m = mission_.params().max_altitude_m;
+  // THEN the blind climb stops there
+  const MissionCommand& c = mission_.Step(obs);
+  EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
+  EXPECT_EQ(c.u, Eigen::Vector3d::Zero());
+}
+
+// Ascending at the ceiling on the cone's edge, the drone never gets farther: after
+// ascent_stall_time_s the target is out of reach.
+TEST_F(MissionTest, AStalledAscentWithoutATargetReturnsToTheBase) {
+  GoTo(MissionPhase::kAscending);
+  const MissionParams& p = mission_.params();
+  const double altitude = p.max_altitude_m;
+  const Eigen::Vector3d at_edge(1.1, 0.05, -altitude);
+  MissionCommand c;
+  for (double t = 1.0; t < 1.0 + p.ascent_stall_time_s - 0.05; t += 0.01) {
+    c = mission_.Step(At(t, at_edge + Eigen::Vector3d(0.05 * std::sin(3.0 * t), 0.0, 0.0)));
+    ASSERT_EQ(c.phase, MissionPhase::kAscending) << "at t = " << t;
+  }
+  for (double t = 1.0 + p.ascent_stall_time_s - 0.05; t < 1.0 + p.ascent_stall_time_s + 0.05;
+       t += 0.01) {
+    c = mission_.Step(At(t, at_edge));
+  }
+  // THEN it approaches the base: in W, toward the focus point above the base's origin, under a
+  // DCBF set from the switching state p_W^D = [1.1, 0.05, -2.5] (above the 1.75 m focus
+  // altitude: K1 = 1 / (1.1^2 + 0.05^2), K2 = -e (-2.5 + 1.75))
+  EXPECT_EQ(c.phase, MissionPhase::kApproaching);
+  EXPECT_EQ(c.site, LandingSite::kBase);
+  EXPECT_EQ(c.frame, VelocityFrame::kBase);
+  EXPECT_EQ(c.heading_frame, HeadingFrame::kBase);
+  EXPECT_NEAR(mission_.dcbf_params().K1, 1.0 / (1.21 + 0.0025), 1e-9);
+  EXPECT_NEAR(mission_.dcbf_params().K2, 0.75 * std::numbers::e, 1e-9);
+  EXPECT_LT(c.u_nom.x(), 0.0);  // back toward the base
+  EXPECT_EQ(mission_.switches().back().site, LandingSite::kBase);
+}
+
+TEST_F(MissionTest, AStalledAscentTakesATargetTrackedAtTheEdgeOfTheView) {
+  GoTo(MissionPhase::kAscending);
+  const MissionParams& p = mission_.params();
+  // GIVEN the drone stalled at the ceiling, 1.1 m along x: the target's origin is 29 degrees
+  // off the axis ([0, -0.1, 2.43] from D ... at 1.1 m it is straight below; put the drone at
+  // x = -0.2 so the target is 1.3 m ahead: atan(1.304 / 2.43) = 28 degrees > 25)
+  const Eigen::Vector3d at_edge(-0.2, 0.0, -p.max_altitude_m);
+  MissionCommand c;
+  for (double t = 1.0; t < 1.0 + p.ascent_stall_time_s + 0.1; t += 1.0 / 30.0) {
+    c = mission_.Step(At(t, at_edge, 0.0, true));
+  }
+  // THEN it switches to approaching the target: flying toward it brings it into view
+  EXPECT_EQ(c.phase, MissionPhase::kApproaching);
+  EXPECT_EQ(c.site, LandingSite::kTarget);
+}
+
+TEST_F(MissionTest, LostAtTheCeilingTheFailsafeDescendsInPlaceAndLands) {
+  GoTo(MissionPhase::kAscending);
+  const MissionParams& p = mission_.params();
+  // GIVEN the base last seen at the ceiling, then never again
+  MissionObservation obs = At(1.0, {0.3, 0.0, -p.max_altitude_m});
+  mission_.Step(obs);
+  MissionCommand c;
+  for (double t = 1.01; t < 1.0 + p.pose_trust_s + p.failsafe_after_s - 0.05; t += 0.01) {
+    obs.t_s = t;
+    c = mission_.Step(obs);
+    ASSERT_EQ(c.phase, MissionPhase::kAscending) << "at t = " << t;
+  }
+  for (double t = 1.0 + p.pose_trust_s + p.failsafe_after_s - 0.05;
+       t < 1.0 + p.pose_trust_s + p.failsafe_after_s + 0.05; t += 0.01) {
+    obs.t_s = t;
+    c = mission_.Step(obs);
+  }
+  // THEN it descends in place, level in W, at the touchdown speed
+  ASSERT_EQ(c.phase, MissionPhase::kFailsafe);
+  EXPECT_TRUE(mission_.failsafe_engaged());
+  EXPECT_EQ(c.frame, VelocityFrame::kBase);
+  EXPECT_EQ(c.u, Eigen::Vector3d(0.0, 0.0, p.touchdown_speed_mps));
+  // and, once on the ground (descending, then still), ramps the thrust down and is landed
+  double t = obs.t_s;
+  obs.v_D = {0.0, 0.0, 0.1};
+  obs.t_s = (t += 0.01);
+  mission_.Step(obs);
+  obs.v_D.setZero();
+  for (int k = 0; k < 200 && c.phase != MissionPhase::kLanded; ++k) {
+    obs.t_s = (t += 0.01);
+    c = mission_.Step(obs);
+  }
+  EXPECT_EQ(c.phase, MissionPhase::kLanded);
+  EXPECT_EQ(c.thrust_scale, 0.0);
+}
+
+TEST_F(MissionTest, TheSwitchLogCountsWhatItCannotHold) {
+  GoTo(MissionPhase::kLanding);
+  // Abort and re-approach loops: landing -> approaching -> landing ... until the log is full
+  double t = 1.0;
+  while (mission_.switches().size() < Mission::kSwitchLogCapacity) {
+    mission_.Step(InTarget(t += 0.1, {0.0, 0.3, -1.0}));   // outside the ring ...
+    mission_.Step(InTarget(t += 0.3, {0.0, 0.3, -1.0}));   // ... long enough: abort
+    mission_.Step(InTarget(t += 0.1, {0.0, 0.0, -1.75}));  // back in the focus ball: land
+  }
+  const std::size_t logged = mission_.switches().size();
+  const int dropped = mission_.switches_dropped();
+  mission_.Step(InTarget(t += 0.1, {0.0, 0.0, -1.75}));  // (landing again, if it was not)
+  const int dropped_before_abort = mission_.switches_dropped();
+  EXPECT_LE(dropped_before_abort - dropped, 1);
+  mission_.Step(InTarget(t += 0.1, {0.0, 0.3, -1.0}));
+  EXPECT_EQ(mission_.Step(InTarget(t += 0.3, {0.0, 0.3, -1.0})).phase, MissionPhase::kApproaching);
+  EXPECT_EQ(mission_.switches().size(), logged);
+  EXPECT_EQ(mission_.switches_dropped(), dropped_before_abort + 1);
 }
 
 TEST_F(MissionTest, AnInvalidPoseNeverBecomesANonFiniteCommand) {
@@ -386,57 +566,109 @@ TEST(YawOfBodyIn, IsTheBodysHeadingInTheFrame) {
 // Every phase, every combination of the boolean guards, the altitude on both sides of the
 // take-off threshold: the machine moves at most one phase forward, only along its edges, and
 // never leaves the landed phase.
-TEST(NextPhase, WalksAllGuardCombinations) {
-  const MissionPhase phases[] = {MissionPhase::kTakeOff,     MissionPhase::kAscending,
-                                 MissionPhase::kApproaching, MissionPhase::kLanding,
-                                 MissionPhase::kTouchdown,   MissionPhase::kLanded};
-  int visited = 0;
-  for (MissionPhase phase : phases) {
-    for (int bits = 0; bits < (1 << 9); ++bits) {
-      MissionGuardValues g;
-      g.takeoff_altitude_m = 1.0;
-      g.base_fresh = bits & 1;
-      g.target_fresh = bits & 2;
-      g.in_focus_region = bits & 4;
-      g.heading_aligned = bits & 8;
-      g.in_landing_region = bits & 16;
-      g.thrust_ramp_done = bits & 32;
-      g.altitude_over_base_m = (bits & 64) ? 1.2 : 0.8;
-      g.outside_landing_funnel = bits & 128;
-      g.target_lost_in_landing = bits & 256;
-      const MissionPhase next = NextPhase(phase, g);
-      ++visited;
-      switch (phase) {
-        case MissionPhase::kTakeOff:
-          EXPECT_EQ(next == MissionPhase::kAscending, g.base_fresh && (bits & 64));
-          break;
-        case MissionPhase::kAscending:
-          EXPECT_EQ(next == MissionPhase::kApproaching, g.target_fresh);
-          break;
-        case MissionPhase::kApproaching:
-          EXPECT_EQ(next == MissionPhase::kLanding,
-                    g.target_fresh && g.in_focus_region && g.heading_aligned);
-          break;
-        case MissionPhase::kLanding:
-          if (g.target_lost_in_landing || g.outside_landing_funnel) {
-            EXPECT_EQ(next, MissionPhase::kApproaching);
-          } else {
-            EXPECT_EQ(next == MissionPhase::kTouchdown, g.target_fresh && g.in_landing_region);
-          }
-          break;
-        case MissionPhase::kTouchdown:
-          EXPECT_EQ(next == MissionPhase::kLanded, g.thrust_ramp_done);
-          break;
-        case MissionPhase::kLanded:
-          EXPECT_EQ(next, MissionPhase::kLanded);
-          break;
-      }
-      const int step = static_cast<int>(next) - static_cast<int>(phase);
-      EXPECT_TRUE(step == 0 || step == 1 ||
-                  (phase == MissionPhase::kLanding && next == MissionPhase::kApproaching));
-    }
+// The guards named in `flags` (space-separated field names) set, the others clear;
+// "at_takeoff_altitude" puts the base 1.2 m below the drone (0.8 m otherwise; threshold 1.0 m).
+MissionGuardValues Guards(const std::string& flags) {
+  MissionGuardValues g;
+  g.takeoff_altitude_m = 1.0;
+  g.altitude_over_base_m = 0.8;
+  std::istringstream words(flags);
+  for (std::string w; words >> w;) {
+    if (w == "at_takeoff_altitude") g.altitude_over_base_m = 1.2;
+    else if (w == "base_fresh") g.base_fresh = true;
+    else if (w == "target_tracked") g.target_tracked = true;
+    else if (w == "target_switchable") g.target_switchable = true;
+    else if (w == "ascent_stalled") g.ascent_stalled = true;
+    else if (w == "site_fresh") g.site_fresh = true;
+    else if (w == "in_focus_region") g.in_focus_region = true;
+    else if (w == "heading_aligned") g.heading_aligned = true;
+    else if (w == "in_landing_region") g.in_landing_region = true;
+    else if (w == "outside_landing_funnel") g.outside_landing_funnel = true;
+    else if (w == "site_lost_in_landing") g.site_lost_in_landing = true;
+    else if (w == "lost_at_ceiling") g.lost_at_ceiling = true;
+    else if (w == "thrust_ramp_done") g.thrust_ramp_done = true;
+    else ADD_FAILURE() << "unknown guard " << w;
   }
-  EXPECT_EQ(visited, 6 * 512);
+  return g;
+}
+
+// Every row's expected phase is written by hand from the rules in docs/mission.md (the paper's
+// switching rules plus cbfnav's hysteresis, return and failsafe), not from NextPhase.
+TEST(NextPhase, FollowsTheHandWrittenTransitionTable) {
+  using P = MissionPhase;
+  constexpr LandingSite kT = LandingSite::kTarget, kB = LandingSite::kBase;
+  struct Row {
+    P phase;
+    LandingSite site;
+    const char* guards;
+    P next;
+    LandingSite next_site;
+  };
+  const Row rows[] = {
+      // Take-off ends with a fresh base pose at the take-off altitude.
+      {P::kTakeOff, kT, "", P::kTakeOff, kT},
+      {P::kTakeOff, kT, "base_fresh", P::kTakeOff, kT},
+      {P::kTakeOff, kT, "at_takeoff_altitude", P::kTakeOff, kT},
+      {P::kTakeOff, kT, "base_fresh at_takeoff_altitude", P::kAscending, kT},
+      {P::kTakeOff, kT, "lost_at_ceiling", P::kFailsafe, kT},
+      {P::kTakeOff, kT, "base_fresh at_takeoff_altitude lost_at_ceiling", P::kAscending, kT},
+      {P::kTakeOff, kT, "site_fresh in_focus_region heading_aligned thrust_ramp_done",
+       P::kTakeOff, kT},
+      // Ascending switches on a tracked target near the axis, or any tracked one once stalled;
+      // stalled without one, it returns to the base.
+      {P::kAscending, kT, "", P::kAscending, kT},
+      {P::kAscending, kT, "base_fresh", P::kAscending, kT},
+      {P::kAscending, kT, "target_tracked", P::kAscending, kT},
+      {P::kAscending, kT, "target_switchable", P::kApproaching, kT},
+      {P::kAscending, kT, "target_tracked target_switchable", P::kApproaching, kT},
+      {P::kAscending, kT, "ascent_stalled", P::kApproaching, kB},
+      {P::kAscending, kT, "ascent_stalled target_tracked", P::kApproaching, kT},
+      {P::kAscending, kT, "lost_at_ceiling", P::kFailsafe, kT},
+      {P::kAscending, kT, "ascent_stalled lost_at_ceiling", P::kApproaching, kB},
+      {P::kAscending, kT, "site_fresh in_focus_region heading_aligned in_landing_region",
+       P::kAscending, kT},
+      // Approaching lands from the focus ball, aligned, on a fresh pose of the site.
+      {P::kApproaching, kT, "", P::kApproaching, kT},
+      {P::kApproaching, kT, "site_fresh", P::kApproaching, kT},
+      {P::kApproaching, kT, "site_fresh in_focus_region", P::kApproaching, kT},
+      {P::kApproaching, kT, "site_fresh heading_aligned", P::kApproaching, kT},
+      {P::kApproaching, kT, "in_focus_region heading_aligned", P::kApproaching, kT},
+      {P::kApproaching, kT, "site_fresh in_focus_region heading_aligned", P::kLanding, kT},
+      {P::kApproaching, kB, "site_fresh in_focus_region heading_aligned", P::kLanding, kB},
+      {P::kApproaching, kT, "lost_at_ceiling", P::kFailsafe, kT},
+      {P::kApproaching, kT, "target_switchable ascent_stalled", P::kApproaching, kT},
+      // Landing touches down in the landing region on a fresh pose; it aborts to approaching
+      // when the site is lost or the drone left the funnel, whatever else holds.
+      {P::kLanding, kT, "", P::kLanding, kT},
+      {P::kLanding, kT, "site_fresh", P::kLanding, kT},
+      {P::kLanding, kT, "in_landing_region", P::kLanding, kT},
+      {P::kLanding, kT, "site_fresh in_landing_region", P::kTouchdown, kT},
+      {P::kLanding, kB, "site_fresh in_landing_region", P::kTouchdown, kB},
+      {P::kLanding, kT, "site_lost_in_landing", P::kApproaching, kT},
+      {P::kLanding, kT, "site_fresh outside_landing_funnel", P::kApproaching, kT},
+      {P::kLanding, kT, "site_fresh in_landing_region outside_landing_funnel", P::kApproaching,
+       kT},
+      {P::kLanding, kB, "site_lost_in_landing in_landing_region", P::kApproaching, kB},
+      // Touchdown and the failsafe are committed: only the thrust ramp ends them.
+      {P::kTouchdown, kT, "", P::kTouchdown, kT},
+      {P::kTouchdown, kT, "lost_at_ceiling site_lost_in_landing", P::kTouchdown, kT},
+      {P::kTouchdown, kT, "thrust_ramp_done", P::kLanded, kT},
+      {P::kTouchdown, kB, "thrust_ramp_done", P::kLanded, kB},
+      {P::kFailsafe, kT, "", P::kFailsafe, kT},
+      {P::kFailsafe, kT, "base_fresh at_takeoff_altitude site_fresh in_focus_region "
+                         "heading_aligned", P::kFailsafe, kT},
+      {P::kFailsafe, kT, "thrust_ramp_done", P::kLanded, kT},
+      // Landed is final.
+      {P::kLanded, kT, "base_fresh at_takeoff_altitude target_switchable site_fresh "
+                       "in_focus_region heading_aligned in_landing_region lost_at_ceiling",
+       P::kLanded, kT},
+  };
+  for (const Row& row : rows) {
+    const PhaseTransition next = NextPhase(row.phase, row.site, Guards(row.guards));
+    EXPECT_EQ(next, (PhaseTransition{row.next, row.next_site}))
+        << ToString(row.phase) << " (" << ToString(row.site) << ") with {" << row.guards
+        << "} went to " << ToString(next.phase) << " (" << ToString(next.site) << ")";
+  }
 }
 
 }  // namespace

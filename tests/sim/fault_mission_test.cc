@@ -33,7 +33,8 @@ bool InTheAir(MissionPhase phase) {
 // Commands finite everywhere, and in the air either filtered or the pose-loss command: hold
 // (zero), climb, or the blind climb of take-off. Never the unfiltered nominal.
 void ExpectSafeCommands(const MissionScenario& s, const MissionResult& r) {
-  EXPECT_EQ(r.nonfinite_motor_commands, 0);
+  // The autopilot never had to replace a broken rotor command: every stage upstream held.
+  EXPECT_EQ(r.rotor_command_replacements, 0);
   const Eigen::Vector3d climb(0.0, 0.0, -s.autopilot.mission.v_max_mps.z());
   int unsafe = 0;
   for (const TrajectoryRow& row : r.rows) {
@@ -85,7 +86,7 @@ const TrajectoryRow& RowAt(const MissionResult& r, double t_s) {
 // A 1 s dropout burst in each phase of the fault-free flight.
 class DropoutBurst : public ::testing::TestWithParam<MissionPhase> {};
 
-TEST_P(DropoutBurst, HoldsOrClimbsOnTheImuAndStillLands) {
+TEST_P(DropoutBurst, FliesOnThePropagatedPoseAndStillLands) {
   const MissionPhase phase = GetParam();
   const MissionResult& baseline = Baseline();
   ExpectLanded(baseline);
@@ -112,10 +113,11 @@ TEST_P(DropoutBurst, HoldsOrClimbsOnTheImuAndStillLands) {
   ExpectSafeCommands(s, r);
   EXPECT_EQ(RowAt(r, start).phase, phase);
   // Once the last pose is older than pose_timeout_s (plus the sensor's latency), the mission
-  // responds as docs/mission.md says: take-off climbs, touchdown continues, the others hold
-  // (landing too, aborting to approaching after landing_loss_abort_s), and climb after
-  // climb_after_s.
+  // responds as docs/mission.md says: take-off climbs, touchdown continues, the others fly on
+  // the IMU-propagated pose, filtered (a 1 s burst is within pose_trust_s: no hold, no climb;
+  // landing does not abort before landing_loss_abort_s).
   const double timeout = s.autopilot.mission.pose_timeout_s + s.sim.pose_sensor.latency_s;
+  ASSERT_GT(s.autopilot.mission.pose_trust_s, 1.0 + timeout);
   std::map<PoseLossResponse, int> responses;
   for (const TrajectoryRow& row : r.rows) {
     if (row.t_s < start + timeout + 0.02 || row.t_s >= start + 1.0) continue;
@@ -123,19 +125,16 @@ TEST_P(DropoutBurst, HoldsOrClimbsOnTheImuAndStillLands) {
     if (phase == MissionPhase::kTouchdown) {
       EXPECT_EQ(row.phase, MissionPhase::kTouchdown);
     } else if (phase != MissionPhase::kTakeOff) {
-      EXPECT_NE(row.pose_loss, PoseLossResponse::kNone) << "t = " << row.t_s;
+      EXPECT_EQ(row.pose_loss, PoseLossResponse::kPropagated) << "t = " << row.t_s;
+      EXPECT_TRUE(row.filtered) << "t = " << row.t_s;
     }
   }
-  if (phase == MissionPhase::kLanding) {  // holding, not yet aborted
+  if (phase == MissionPhase::kLanding) {  // flying on, not yet aborted
     EXPECT_EQ(RowAt(r, start + 0.9).phase, MissionPhase::kLanding);
   }
   if (phase == MissionPhase::kAscending || phase == MissionPhase::kApproaching ||
       phase == MissionPhase::kLanding) {
-    EXPECT_GT(responses[PoseLossResponse::kHold], 30);
-    // The climb starts at climb_after_s past the last frame, just before the burst ends.
-    bool climbed = false;
-    for (const TrajectoryRow& row : r.rows) climbed |= row.pose_loss == PoseLossResponse::kClimb;
-    EXPECT_TRUE(climbed);
+    EXPECT_GT(responses[PoseLossResponse::kPropagated], 30);
   }
 }
 

@@ -40,9 +40,9 @@ void ExpectLandedLikeThePaper(const MissionResult& r) {
   // eq. (K1_K2) at the switching state, with the landing funnel's minimum ring radius
   const double r_min = 0.2;  // mission.min_funnel_radius_m
   EXPECT_NEAR(r.switches[2].dcbf.K1,
-              1.0 / std::max(r.switches[2].p_T_D.head<2>().squaredNorm(), r_min * r_min),
+              1.0 / std::max(r.switches[2].p_site_D.head<2>().squaredNorm(), r_min * r_min),
               1e-6 * r.switches[2].dcbf.K1);
-  EXPECT_NEAR(r.switches[2].dcbf.K2, -std::numbers::e * (r.switches[2].p_T_D.z() + 0.35), 1e-9);
+  EXPECT_NEAR(r.switches[2].dcbf.K2, -std::numbers::e * (r.switches[2].p_site_D.z() + 0.35), 1e-9);
 }
 
 class IdealSensingFlight : public ::testing::TestWithParam<std::string> {};

@@ -22,7 +22,7 @@ std::optional<StampedFramePose> SeenFrom(std::optional<StampedFramePose> seen,
 }
 
 RobotFrame FrameOf(VelocityFrame frame) {
-  return frame == VelocityFrame::kBody ? RobotFrame::kBase : RobotFrame::kTarget;
+  return frame == VelocityFrame::kTarget ? RobotFrame::kTarget : RobotFrame::kBase;
 }
 
 }  // namespace
@@ -57,6 +57,7 @@ void Autopilot::Reset() {
   mission_command_ = MissionCommand{};
   next_position_s_ = 0.0;
   started_ = false;
+  has_last_rotor_speed_ = false;
 }
 
 void Autopilot::PositionStep(double t_s) {
@@ -76,6 +77,7 @@ void Autopilot::PositionStep(double t_s) {
   obs.base = SeenFrom(navigator_.Frame(RobotFrame::kBase), R_Dbar_D);
   obs.target = SeenFrom(navigator_.Frame(RobotFrame::kTarget), R_Dbar_D);
   obs.v_D = R_Dbar_N * imu_N.v_i;
+  obs.climb_m = navigator_.DeadReckonedClimb_m();
   mission_command_ = mission_.Step(obs);
 
   const RobotFrame frame = FrameOf(mission_command_.frame);
@@ -133,9 +135,26 @@ const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
   // Only the collective thrust ramps: the attitude keeps its full authority until motors off.
   const RotorCommand rotors = mixer_.Mix(scale * output_.attitude.thrust_N,
                                          output_.attitude.torque_D);
-  output_.rotor_speed_radps =
-      rotors.speed_radps.allFinite() ? rotors.speed_radps : Eigen::Vector4d::Zero();
+  output_.rotor_command_replaced = rotors.input_invalid || !rotors.speed_radps.allFinite();
+  if (output_.rotor_command_replaced) {
+    ++output_.rotor_command_replacements;
+    const Eigen::Vector4d hover =
+        mixer_.Mix(velocity_.m_hat_kg() * kGravity_mps2, Eigen::Vector3d::Zero()).speed_radps;
+    output_.rotor_speed_radps = SafeRotorSpeeds(
+        rotors, has_last_rotor_speed_ ? &last_rotor_speed_radps_ : nullptr, hover);
+  } else {
+    output_.rotor_speed_radps = rotors.speed_radps;
+    last_rotor_speed_radps_ = rotors.speed_radps;
+    has_last_rotor_speed_ = true;
+  }
   return output_;
+}
+
+Eigen::Vector4d SafeRotorSpeeds(const RotorCommand& mixed, const Eigen::Vector4d* last_radps,
+                                const Eigen::Vector4d& hover_radps) {
+  if (!mixed.input_invalid && mixed.speed_radps.allFinite()) return mixed.speed_radps;
+  if (last_radps != nullptr && last_radps->allFinite()) return *last_radps;
+  return hover_radps.allFinite() ? hover_radps : Eigen::Vector4d::Zero();
 }
 
 }  // namespace cbfnav::core

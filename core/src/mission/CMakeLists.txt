@@ -1,4 +1,7 @@
 target_sources(cbfnav_core PRIVATE
   mission_phase.cc
   mission_params.cc
-  mission.cc)
+  mission.cc
+  mission_guards.cc
+  mission_guard_values.cc
+  reachability.cc)

@@ -13,7 +13,12 @@ std::string MissionParams::Validate() const {
       .Positive("v_max_mps", v_max_mps)
       .InRange("takeoff_altitude_m", takeoff_altitude_m, 0.05, 100.0)
       .InRange("max_altitude_m", max_altitude_m, takeoff_altitude_m, 1000.0)
+      .InRange("ceiling_gain_per_s", ceiling_gain_per_s, 0.01, 100.0)
       .InRange("alpha_v", alpha_v, 0.0, 1e3)
+      .InRange("switch_min_frames", switch_min_frames, 1, 1000)
+      .InRange("switch_max_off_axis_rad", switch_max_off_axis_rad, 0.0, 1.5707)
+      .InRange("ascent_stall_distance_m", ascent_stall_distance_m, 0.0, 100.0)
+      .InRange("ascent_stall_time_s", ascent_stall_time_s, 0.0, 600.0)
       .InRange("focus_altitude_m", focus_altitude_m, landing_altitude_m, 100.0)
       .InRange("landing_altitude_m", landing_altitude_m, 0.0, focus_altitude_m)
       .InRange("focus_radius_m", focus_radius_m, 1e-3, 10.0)
@@ -31,7 +36,9 @@ std::string MissionParams::Validate() const {
       .InRange("land_detect_speed_mps", land_detect_speed_mps, 1e-4, touchdown_speed_mps)
       .InRange("land_detect_time_s", land_detect_time_s, 0.0, 10.0)
       .InRange("pose_timeout_s", pose_timeout_s, 1e-3, 10.0)
+      .InRange("pose_trust_s", pose_trust_s, pose_timeout_s, 600.0)
       .InRange("climb_after_s", climb_after_s, pose_timeout_s, 600.0)
+      .InRange("failsafe_after_s", failsafe_after_s, 0.0, 3600.0)
       .InRange("landing_loss_abort_s", landing_loss_abort_s, pose_timeout_s, 600.0)
       .message();
 }

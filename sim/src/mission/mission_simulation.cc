@@ -114,6 +114,23 @@ void RecordFilterEvent(const TrajectoryRow& row, const core::FilterResult& filte
   }
 }
 
+// How a mission that ended at rest ended: on the site it was landing on, or elsewhere.
+std::string LandingOutcome(const core::Mission& mission, const MissionResult& result,
+                           const QuadrotorPlant& plant) {
+  const bool at_rest = mission.phase() == MissionPhase::kLanded &&
+                       plant.contact().feet_in_contact() > 0 && result.touchdown.has_value();
+  if (!at_rest) return "landed_off_target";
+  if (mission.failsafe_engaged()) return "failsafe_landed";
+  const Surface surface = result.touchdown->surface;
+  if (mission.site() == core::LandingSite::kTarget && surface == Surface::kTargetPlatform) {
+    return "landed";
+  }
+  if (mission.site() == core::LandingSite::kBase && surface == Surface::kBasePlatform) {
+    return "returned_to_base";
+  }
+  return "landed_off_target";
+}
+
 }  // namespace
 
 std::string_view ToString(Sensing sensing) {
@@ -233,7 +250,11 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
       row.h_d = command.h_d;
       row.h_v_true = true_vcbf.Evaluate(row.p_D_W_true).h;
       true_dcbf.set_params(autopilot.mission().dcbf_params());
-      row.h_d_true = true_dcbf.Evaluate(row.p_T_D_true).h;
+      // The DCBF's argument is the drone in the landing site's frame: T, or W on return.
+      row.h_d_true = true_dcbf
+                         .Evaluate(command.site == core::LandingSite::kTarget ? row.p_T_D_true
+                                                                              : row.p_W_D_true)
+                         .h;
       row.dcbf = autopilot.mission().dcbf_params();
       row.kappa_hat_N = out.velocity.kappa_hat_N;
       row.m_hat_kg = out.velocity.m_hat_kg;
@@ -269,7 +290,6 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
       progress({t, command.phase, world.ToTarget(truth.p_W_D)});
     }
 
-    if (!out.rotor_speed_radps.allFinite()) ++result.nonfinite_motor_commands;
     plant.Step(out.rotor_speed_radps, wind.Step());
     ++step;
 
@@ -277,6 +297,7 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
     // The landing's touchdown is the first contact once the mission descends to it (a take-off
     // can bounce on the base too).
     const bool landing = command.phase == MissionPhase::kTouchdown ||
+                         command.phase == MissionPhase::kFailsafe ||
                          command.phase == MissionPhase::kLanded;
     if (landing && !result.touchdown && plant.contact().touchdown_count() > touchdowns_before) {
       result.touchdown = plant.contact().last_touchdown();
@@ -289,7 +310,8 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
       return false;
     }();
     const Eigen::Vector3d z_D_W = plant.state().q_W_D * Eigen::Vector3d::UnitZ();
-    if (on_ground || z_D_W.z() < std::cos(80.0 * std::numbers::pi / 180.0)) {
+    // Reaching the ground is the failsafe's landing, and a crash in every other phase.
+    if ((on_ground && !autopilot.mission().failsafe_engaged()) || z_D_W.z() < std::cos(80.0 * std::numbers::pi / 180.0)) {
       result.outcome = on_ground ? "crashed" : "flipped";
       break;
     }
@@ -305,17 +327,13 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
     result.landing_error_m = result.touchdown->p_T_D.head<2>().norm();
     result.touchdown_speed_mps = result.touchdown->vertical_speed_mps;
   }
-  if (result.outcome.empty()) {
-    const bool on_target = result.touchdown &&
-                           result.touchdown->surface == Surface::kTargetPlatform &&
-                           plant.contact().feet_in_contact() > 0 &&
-                           autopilot.mission().phase() == MissionPhase::kLanded;
-    result.landed = on_target;
-    result.outcome = on_target ? "landed" : "landed_off_target";
-  }
+  if (result.outcome.empty()) result.outcome = LandingOutcome(autopilot.mission(), result, plant);
+  result.landed = result.outcome == "landed";
   result.switches = autopilot.mission().switches();
+  result.switches_dropped = autopilot.mission().switches_dropped();
   result.solve_time = Stats(std::move(solve_times));
   result.position_overruns = autopilot.overruns();
+  result.rotor_command_replacements = autopilot.rotor_command_replacements();
   const core::RelativeNavigator& navigator = autopilot.navigator();
   result.poses_rejected = navigator.rejected_count();
   result.poses_invalid = navigator.invalid_count();

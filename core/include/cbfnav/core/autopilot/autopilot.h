@@ -46,7 +46,16 @@ struct AutopilotOutput {
   /// Position steps whose filter time exceeded the position period (a backend too slow for the
   /// rate is reported, not hidden).
   int overruns = 0;
+  /// The mixer's rotor speeds were not usable (non-finite, or its own zero-thrust answer to a
+  /// non-finite request) and a safe airborne command was sent instead: this step, and so far.
+  bool rotor_command_replaced = false;
+  int rotor_command_replacements = 0;
 };
+
+/// The rotor speeds to send when the mixer's are not usable: the last usable ones, or, before any,
+/// `hover_radps` (a level hover at the mass estimate). All motors off in the air is a fall.
+Eigen::Vector4d SafeRotorSpeeds(const RotorCommand& mixed, const Eigen::Vector4d* last_radps,
+                                const Eigen::Vector4d& hover_radps);
 
 /// The drone's onboard software, as the paper's block diagram (Fig. 4) draws it: relative
 /// navigation from the markers and the IMU, the switched-CBF mission and its safety filter, the
@@ -75,6 +84,7 @@ class Autopilot {
   const AdaptiveVelocityController& velocity_controller() const { return velocity_; }
   const AutopilotParams& params() const { return params_; }
   int overruns() const { return output_.overruns; }
+  int rotor_command_replacements() const { return output_.rotor_command_replacements; }
 
  private:
   void PositionStep(double t_s);
@@ -91,6 +101,8 @@ class Autopilot {
   double next_position_s_ = 0.0;
   double last_position_s_ = 0.0;
   Eigen::Quaterniond q_N_Dbar_ = Eigen::Quaterniond::Identity();  // smoothed attitude
+  Eigen::Vector4d last_rotor_speed_radps_ = Eigen::Vector4d::Zero();  // last usable mixer output
+  bool has_last_rotor_speed_ = false;
   bool started_ = false;
 };
 

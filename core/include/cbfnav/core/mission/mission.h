@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
 #include "cbfnav/core/filters/safety_filter.h"
 #include "cbfnav/core/frames/relative_pose.h"
+#include "cbfnav/core/mission/mission_guards.h"
 #include "cbfnav/core/mission/mission_params.h"
 #include "cbfnav/core/mission/mission_phase.h"
 
@@ -24,15 +26,21 @@ struct StampedFramePose {
 /// What the mission sees at one position-loop step.
 struct MissionObservation {
   double t_s = 0.0;
-  std::optional<StampedFramePose> base;    ///< W in D, the newest valid one; none if never seen
-  std::optional<StampedFramePose> target;  ///< T in D, the newest valid one; none if never seen
+  /// W in D, the newest valid pose propagated to now by the IMU (stamped with its measurement
+  /// time); none if never seen.
+  std::optional<StampedFramePose> base;
+  std::optional<StampedFramePose> target;  ///< T in D, likewise
   Eigen::Vector3d v_D = Eigen::Vector3d::Zero();  ///< the drone's velocity in D (IMU), m/s
+  /// How far the drone has climbed since its first IMU sample, by the IMU's dead reckoning, m:
+  /// the altitude the ceiling uses before the base is first seen.
+  double climb_m = 0.0;
 };
 
 /// The frame a mission velocity is expressed in.
 enum class VelocityFrame {
   kBody,    ///< D: take-off and ascending (p_W' = R_W^D u*, eq. des_vel)
-  kTarget,  ///< T: approaching, landing, touchdown (p_T' = u*)
+  kTarget,  ///< T: approaching, landing, touchdown on the target (p_T' = u*)
+  kBase,    ///< W (level): approaching, landing and touchdown on the base when returning
 };
 
 /// The frame whose x axis the desired heading refers to.
@@ -42,14 +50,17 @@ struct PhaseSwitch {
   double t_s = 0.0;
   MissionPhase from = MissionPhase::kTakeOff;
   MissionPhase to = MissionPhase::kTakeOff;
+  LandingSite site = LandingSite::kTarget;  ///< where the phase switched to leads
   DescendingCbfParams dcbf;  ///< the K1, K2, K3 set at this switch (meaningful into kApproaching
                              ///< and kLanding)
-  Eigen::Vector3d p_T_D = Eigen::Vector3d::Zero();  ///< the switching state, when in frame T
+  /// The switching state: the drone in the site's frame (T, or W on return), when known.
+  Eigen::Vector3d p_site_D = Eigen::Vector3d::Zero();
 };
 
 /// The mission's command for one position-loop step: the velocity to track and its diagnostics.
 struct MissionCommand {
   MissionPhase phase = MissionPhase::kTakeOff;
+  LandingSite site = LandingSite::kTarget;
   VelocityFrame frame = VelocityFrame::kBody;
   Eigen::Vector3d u_nom = Eigen::Vector3d::Zero();  ///< pseudo virtual velocity input, m/s
   Eigen::Vector3d u = Eigen::Vector3d::Zero();      ///< velocity to track, in `frame`, m/s
@@ -57,45 +68,31 @@ struct MissionCommand {
   double yaw_des_rad = 0.0;  ///< desired yaw of D about the heading frame's z axis
   double thrust_scale = 1.0; ///< 1 in flight; ramps to 0 after touchdown contact
   PoseLossResponse pose_loss = PoseLossResponse::kNone;
-  bool filtered = false;     ///< u came from the safety filter (a fresh pose and a barrier)
+  bool filtered = false;     ///< u came from the safety filter (a usable pose and a barrier)
   FilterResult filter;       ///< the filter's diagnostics when `filtered`
   std::optional<double> h_v; ///< VCBF value this step, when evaluated
   std::optional<double> h_d; ///< DCBF value this step, when evaluated
+  double altitude_m = 0.0;   ///< the altitude the ceiling used, m
   bool switched = false;     ///< the phase changed this step (see Mission::switches())
 };
 
-/// Everything the phase machine's transitions depend on, computed once per step.
-struct MissionGuardValues {
-  double takeoff_altitude_m = 0;    ///< the take-off guard's threshold (from the params)
-  bool base_fresh = false;          ///< a base pose newer than the timeout
-  bool target_fresh = false;        ///< a target pose newer than the timeout
-  double altitude_over_base_m = 0;  ///< from the base pose (meaningful when base_fresh)
-  bool in_focus_region = false;     ///< within focus_radius_m of the focus point
-  bool heading_aligned = false;     ///< yaw in T within heading_tolerance_rad
-  bool in_landing_region = false;   ///< at or below the landing altitude (+ tolerance)
-  /// Landing: the drone is outside the funnel's ring (by funnel_abort_ratio), where the DCBF
-  /// pushes it away from the target's axis.
-  bool outside_landing_funnel = false;
-  /// Landing: no target pose newer than landing_loss_abort_s.
-  bool target_lost_in_landing = false;
-  bool thrust_ramp_done = false;    ///< touchdown: the thrust has reached zero
-};
-
 /// The switched-CBF mission of the paper: the phase machine with each phase's frame, nominal
-/// velocity, barrier and exit guard, and the pose-loss policy. One Step() per position-loop
-/// period; no allocation (once the switch log's reserve is used, a switch may allocate), no
-/// exception, never a non-finite command.
+/// velocity, barrier and exit guard, the ceiling, and the pose-loss policy. One Step() per
+/// position-loop period; no allocation, no exception, never a non-finite command.
 ///
-/// Pose-loss policy (a pose older than pose_timeout_s is never flown on):
-///  - take-off climbs on the IMU until the base is tracked (no pose needed to go up);
-///  - ascending and approaching hold (zero velocity), and climb after climb_after_s to widen the
-///    camera's footprint (up to max_altitude_m);
-///  - landing holds, and after landing_loss_abort_s aborts to approaching, re-parameterizing the DCBF for the focus altitude from the
-///    last state, which lifts the drone back toward the focus region (it also aborts when the
-///    drone has drifted outside the landing funnel's ring, where the DCBF pushes outward);
-///  - touchdown is committed and needs no pose.
+/// Pose-loss policy (docs/mission.md): a pose older than pose_timeout_s is not fresh; up to
+/// pose_trust_s its IMU-propagated estimate is still flown on, filtered; after that the drone
+/// holds, then climbs (never above max_altitude_m) to widen the camera's footprint, and after
+/// failsafe_after_s at the ceiling without a pose it descends in place (kFailsafe). Landing
+/// aborts to approaching after landing_loss_abort_s without a fresh pose (or when the drone
+/// leaves the funnel's ring), re-parameterizing the DCBF for the focus altitude. Touchdown is
+/// committed and needs no pose. An ascent that stalls at the ceiling without a target in view
+/// returns to land on the base.
 class Mission {
  public:
+  /// Phase switches logged without allocation; later ones are counted (switches_dropped()).
+  static constexpr std::size_t kSwitchLogCapacity = 256;
+
   /// Throws std::invalid_argument when params.Validate() fails or `filter` is null.
   Mission(const MissionParams& params, std::unique_ptr<SafetyFilter> filter);
 
@@ -106,28 +103,59 @@ class Mission {
   const MissionCommand& Step(const MissionObservation& observation);
 
   MissionPhase phase() const { return phase_; }
+  LandingSite site() const { return site_; }
+  /// The failsafe descent was entered (the mission then ends wherever the drone comes down).
+  bool failsafe_engaged() const { return failsafe_engaged_; }
   const DescendingCbfParams& dcbf_params() const { return dcbf_.params(); }
   const std::vector<PhaseSwitch>& switches() const { return switches_; }
+  /// Switches beyond kSwitchLogCapacity, not logged.
+  int switches_dropped() const { return switches_dropped_; }
   const MissionParams& params() const { return params_; }
   const SafetyFilter& filter() const { return *filter_; }
 
+  /// The fastest climb the ceiling allows at `altitude_m`, m/s (>= 0).
+  double MaxClimbSpeed(double altitude_m) const;
+
  private:
   MissionGuardValues EvaluateGuards(const MissionObservation& observation);
-  void Enter(MissionPhase next, const MissionObservation& observation);
-  void Command(const MissionObservation& observation, const MissionGuardValues& guards);
+  void EvaluateSiteGuards(const MissionObservation& observation, MissionGuardValues* g);
+  void EvaluateAscentGuards(const MissionObservation& observation, MissionGuardValues* g);
+  void Enter(const PhaseTransition& next, const MissionObservation& observation);
+  void Command(const MissionObservation& observation);
   void CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
                       const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
                       const Eigen::Vector3d& barrier_argument, double alpha);
   void CommandTouchdown(const MissionObservation& observation);
+  void CommandFailsafe(const MissionObservation& observation);
+  void DetectContact(const MissionObservation& observation);
   PoseLossResponse LossResponse(const std::optional<StampedFramePose>& pose, double t_s) const;
+  /// The altitude above the frame the phase flies on (see MissionParams::max_altitude_m).
+  double FlownAltitude(const MissionObservation& observation) const;
+  bool AtCeiling() const;
+  /// The pose the current phase flies on: the base while taking off and ascending, the site after.
+  const std::optional<StampedFramePose>& FlownFrame(const MissionObservation& observation) const;
+  const std::optional<StampedFramePose>& Site(const MissionObservation& observation) const;
 
   MissionParams params_;
   std::unique_ptr<SafetyFilter> filter_;
   VisualLockingCbf vcbf_;
   DescendingCbf dcbf_;
   MissionPhase phase_ = MissionPhase::kTakeOff;
+  LandingSite site_ = LandingSite::kTarget;
   MissionCommand command_;
   std::vector<PhaseSwitch> switches_;
+  int switches_dropped_ = 0;
+  double altitude_m_ = 0.0;  // this step's FlownAltitude
+  VelocityFrame failsafe_frame_ = VelocityFrame::kBase;
+  bool failsafe_engaged_ = false;
+  // Ascending: the target's consecutive frames, and the farthest the drone got from the base
+  // along the a-priori direction and when.
+  int target_streak_ = 0;
+  double target_streak_stamp_s_ = -1.0;
+  std::optional<double> farthest_m_;
+  double farthest_since_s_ = 0.0;
+  // Without a pose to fly on at the ceiling since.
+  std::optional<double> lost_at_ceiling_since_s_;
   // Touchdown: the descent starts once centred; the land detector fires after the descent was
   // seen and then no vertical motion for land_detect_time_s.
   bool descent_started_ = false;
@@ -136,11 +164,7 @@ class Mission {
   std::optional<double> still_since_s_;
   std::optional<double> contact_since_s_;
   std::optional<double> outside_funnel_since_s_;
-  double last_altitude_m_ = 0.0;  // last known altitude above the phase's frame, m
 };
-
-/// The mission's transitions, all in one place: the phase that follows `phase` given `guards`.
-MissionPhase NextPhase(MissionPhase phase, const MissionGuardValues& guards);
 
 /// Yaw of D about the z axis of a frame F, from F's rotation seen in D (R_D^F), rad in (-pi, pi].
 double YawOfBodyIn(const FramePose& frame_in_D);

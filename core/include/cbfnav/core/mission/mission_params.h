@@ -14,12 +14,34 @@ namespace cbfnav::core {
 struct MissionParams {
   // Take-off.
   double takeoff_altitude_m = 1.0;       ///< camera-tracked altitude above the base to reach, m
-  double max_altitude_m = 2.5;           ///< never climb above this (above the current frame), m
+
+  // The ceiling, in every phase.
+  /// Never climb above this, m: above the frame the drone flies in (the base while taking off
+  /// and ascending, the landing site after), estimated from its IMU-propagated pose, or from the
+  /// IMU's dead-reckoned climb before the base is first seen.
+  double max_altitude_m = 2.5;
+  /// Near the ceiling the climb speed is at most this gain times the distance to it, 1/s: the
+  /// admissible box's climb bound shrinks to zero at the ceiling (the box is the vehicle's limit,
+  /// so every filtered phase and every reacquisition climb keeps it).
+  double ceiling_gain_per_s = 1.0;
 
   // Ascending (frame W, VCBF).
   Eigen::Vector3d u_D_apriori{1.0, 0.0, 0.0};  ///< a-priori velocity toward the target, body, m/s
   VisualLockingCbfParams vcbf;                 ///< p_D^C and theta_f (paper: 50 deg)
   double alpha_v = 5.0;                        ///< VCBF class-K gain, 1/s (paper: 5)
+  /// The switch to approaching waits for this many target frames in a row (the paper switches
+  /// at the first detection: a detection at the edge of the view, then a loss, committed it).
+  int switch_min_frames = 5;
+  /// ... with the target at most this far off the camera's axis, rad: flying on brings it toward
+  /// the axis, unless the ascent has stalled (then any tracked target is taken).
+  double switch_max_off_axis_rad = 25.0 * std::numbers::pi / 180.0;
+  /// The ascent has stalled when, at the ceiling, the drone has got no farther from the base
+  /// along the a-priori direction by this much, m, ...
+  double ascent_stall_distance_m = 0.1;
+  /// ... for this long, s: the VCBF and the ceiling allow no farther, so a target not seen by
+  /// then is out of reach and the drone returns to land on the base. (Gusts move the drone about
+  /// the cone's edge by decimetres, so the test is on its farthest point, not on the command.)
+  double ascent_stall_time_s = 5.0;
 
   // Approaching and landing (frame T, DCBF).
   double focus_altitude_m = 1.75;    ///< K3 while approaching, m (paper: 1.75)
@@ -56,8 +78,14 @@ struct MissionParams {
   Eigen::Vector3d v_max_mps{0.1, 0.1, 0.1};
 
   // Pose loss.
-  double pose_timeout_s = 0.25;  ///< a pose older than this is not flown on, s
-  double climb_after_s = 1.0;    ///< pose missing this long: climb to reacquire, s
+  double pose_timeout_s = 0.25;  ///< a pose older than this is not fresh, s
+  /// A pose not fresh but at most this old is still flown on, filtered, as the navigator
+  /// propagates it with the IMU, s: moving toward where the frame is brings it back into view.
+  double pose_trust_s = 3.0;
+  double climb_after_s = 1.0;    ///< pose missing this long (and not trusted): climb, s
+  /// At the ceiling without a pose to fly on for this long, the drone gives up and descends in
+  /// place on the IMU (the failsafe phase), s.
+  double failsafe_after_s = 10.0;
   /// Landing holds this long without a fresh target pose before it aborts, s: near the bottom of
   /// the funnel a gust's tilt can take the marker out of the frame for a few frames.
   double landing_loss_abort_s = 1.0;

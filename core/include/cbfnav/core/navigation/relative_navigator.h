@@ -58,6 +58,9 @@ class RelativeNavigator {
   /// The latest IMU state expressed in F (identity heading offset before F is first seen).
   InertialState StateIn(RobotFrame frame) const;
 
+  /// How far the drone has climbed since the first IMU sample, by dead reckoning, m (0 before).
+  double DeadReckonedClimb_m() const { return size_ > 0 ? -history_[newest_].s_N.z() : 0.0; }
+
   /// R_F^N's heading, rad; nullopt before F is first seen.
   std::optional<double> HeadingOffset(RobotFrame frame) const;
 

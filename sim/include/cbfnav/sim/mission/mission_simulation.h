@@ -90,13 +90,17 @@ struct TimeStats {
 };
 
 struct MissionResult {
-  std::string outcome;          ///< "landed", "landed_off_target", "crashed", "timeout"
+  /// "landed" (on the target), "returned_to_base" (landed back on the base: the ascent found no
+  /// target within reach), "failsafe_landed" (descended in place with nothing to fly on),
+  /// "landed_off_target", "crashed", "flipped" or "timeout".
+  std::string outcome;
   bool landed = false;          ///< landed and at rest on the target's platform
   std::optional<Touchdown> touchdown;  ///< the landing's first contact
   double landing_error_m = 0.0; ///< horizontal distance from T's origin at touchdown
   double touchdown_speed_mps = 0.0;
   double mission_time_s = 0.0;  ///< until motors off (or the end of the run)
   std::vector<core::PhaseSwitch> switches;
+  int switches_dropped = 0;  ///< switches beyond the mission's log capacity
   std::map<std::string, double> min_h_v;  ///< true h_v per phase (ascending, take-off)
   std::map<std::string, double> min_h_d;  ///< true h_d per phase (approaching, landing)
   std::map<std::string, double> phase_time_s;
@@ -110,7 +114,9 @@ struct MissionResult {
   int poses_invalid = 0;        ///< pose frames with non-finite fields, rejected at the input
   int poses_out_of_order = 0;   ///< pose frames older than the newest fused one, dropped
   int imu_samples_rejected = 0; ///< IMU samples with non-finite fields, rejected at the input
-  int nonfinite_motor_commands = 0;  ///< plant steps whose rotor speeds were not finite (must be 0)
+  /// Steps on which the autopilot replaced an unusable mixer output by a safe airborne command
+  /// (SafeRotorSpeeds); must be 0: it means a stage upstream let a broken value through.
+  int rotor_command_replacements = 0;
   FaultCounts faults_injected;  ///< what the scenario's `faults` injected
   /// Position steps flown on the fallback backend's answer, and on the hold command because
   /// every backend failed.

@@ -1,0 +1,135 @@
+// How the mission computes its guards and its pose-loss response from one observation.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cbfnav/core/mission/mission.h"
+
+namespace cbfnav::core {
+namespace {
+
+double Age(const std::optional<StampedFramePose>& pose, double t_s) {
+  return pose.has_value() && pose->pose.valid ? t_s - pose->stamp_s
+                                              : std::numeric_limits<double>::infinity();
+}
+
+bool FliesOnAFrame(MissionPhase phase) {
+  return phase == MissionPhase::kTakeOff || phase == MissionPhase::kAscending ||
+         phase == MissionPhase::kApproaching || phase == MissionPhase::kLanding;
+}
+
+}  // namespace
+
+const std::optional<StampedFramePose>& Mission::Site(const MissionObservation& obs) const {
+  return site_ == LandingSite::kTarget ? obs.target : obs.base;
+}
+
+const std::optional<StampedFramePose>& Mission::FlownFrame(const MissionObservation& obs) const {
+  return phase_ == MissionPhase::kTakeOff || phase_ == MissionPhase::kAscending ? obs.base
+                                                                                 : Site(obs);
+}
+
+double Mission::MaxClimbSpeed(double altitude_m) const {
+  const double room_m = params_.max_altitude_m - altitude_m;
+  return std::clamp(params_.ceiling_gain_per_s * room_m, 0.0, params_.v_max_mps.z());
+}
+
+double Mission::FlownAltitude(const MissionObservation& obs) const {
+  // The propagated pose, however old: it is the best estimate there is, and a stale one must
+  // still bound the climb. Before the base is first seen, the IMU's climb since the start.
+  const std::optional<StampedFramePose>& frame = FlownFrame(obs);
+  return frame.has_value() && frame->pose.valid ? -frame->pose.p_F_D().z() : obs.climb_m;
+}
+
+PoseLossResponse Mission::LossResponse(const std::optional<StampedFramePose>& pose,
+                                       double t_s) const {
+  const double age_s = Age(pose, t_s);
+  if (age_s <= params_.pose_timeout_s) return PoseLossResponse::kNone;
+  if (age_s <= params_.pose_trust_s) return PoseLossResponse::kPropagated;
+  return age_s <= params_.climb_after_s ? PoseLossResponse::kHold : PoseLossResponse::kClimb;
+}
+
+MissionGuardValues Mission::EvaluateGuards(const MissionObservation& obs) {
+  MissionGuardValues g;
+  g.takeoff_altitude_m = params_.takeoff_altitude_m;
+  g.base_fresh = Age(obs.base, obs.t_s) <= params_.pose_timeout_s;
+  if (g.base_fresh) g.altitude_over_base_m = -obs.base->pose.p_F_D().z();
+  if (phase_ == MissionPhase::kAscending) EvaluateAscentGuards(obs, &g);
+  if (phase_ == MissionPhase::kApproaching || phase_ == MissionPhase::kLanding) {
+    EvaluateSiteGuards(obs, &g);
+  }
+
+  const PoseLossResponse loss = LossResponse(FlownFrame(obs), obs.t_s);
+  const bool lost = loss == PoseLossResponse::kHold || loss == PoseLossResponse::kClimb;
+  if (FliesOnAFrame(phase_) && lost && AtCeiling()) {
+    if (!lost_at_ceiling_since_s_.has_value()) lost_at_ceiling_since_s_ = obs.t_s;
+  } else {
+    lost_at_ceiling_since_s_.reset();
+  }
+  g.lost_at_ceiling = lost_at_ceiling_since_s_.has_value() &&
+                      obs.t_s - *lost_at_ceiling_since_s_ >= params_.failsafe_after_s;
+  g.thrust_ramp_done =
+      contact_since_s_.has_value() && obs.t_s - *contact_since_s_ >= params_.thrust_ramp_s;
+  return g;
+}
+
+bool Mission::AtCeiling() const {
+  // Within v_max_z / (2 ceiling_gain) of it (5 cm by default): the climb is at most half speed.
+  return MaxClimbSpeed(altitude_m_) < 0.5 * params_.v_max_mps.z();
+}
+
+void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardValues* g) {
+  if (Age(obs.target, obs.t_s) > params_.pose_timeout_s) {
+    target_streak_ = 0;
+  } else if (obs.target->stamp_s > target_streak_stamp_s_) {
+    ++target_streak_;
+    target_streak_stamp_s_ = obs.target->stamp_s;
+  }
+  g->target_tracked = target_streak_ >= params_.switch_min_frames;
+  if (g->target_tracked) {
+    // The off-axis angle of the target's origin from Z_D, the camera's axis.
+    const Eigen::Vector3d& p_D_T = obs.target->pose.p_D_F;
+    g->target_switchable =
+        std::atan2(p_D_T.head<2>().norm(), p_D_T.z()) <= params_.switch_max_off_axis_rad;
+  }
+  // Headway: a new farthest point along the a-priori direction (W's and D's headings agree
+  // while ascending), or any point below the ceiling, restarts the stall clock; so does flying
+  // without the base's pose (holding then is no sign of the lock's limit).
+  const PoseLossResponse base_loss = LossResponse(obs.base, obs.t_s);
+  if (base_loss != PoseLossResponse::kNone && base_loss != PoseLossResponse::kPropagated) {
+    farthest_since_s_ = obs.t_s;
+  } else {
+    const Eigen::Vector2d direction = params_.u_D_apriori.head<2>().normalized();
+    const double along_m = obs.base->pose.p_F_D().head<2>().dot(direction);
+    if (!farthest_m_.has_value() || along_m > *farthest_m_ + params_.ascent_stall_distance_m ||
+        !AtCeiling()) {
+      farthest_m_ = std::max(along_m, farthest_m_.value_or(along_m));
+      farthest_since_s_ = obs.t_s;
+    }
+  }
+  g->ascent_stalled = farthest_m_.has_value() && AtCeiling() &&
+                      obs.t_s - farthest_since_s_ >= params_.ascent_stall_time_s;
+}
+
+void Mission::EvaluateSiteGuards(const MissionObservation& obs, MissionGuardValues* g) {
+  const std::optional<StampedFramePose>& site = Site(obs);
+  g->site_fresh = Age(site, obs.t_s) <= params_.pose_timeout_s;
+  g->site_lost_in_landing =
+      phase_ == MissionPhase::kLanding && Age(site, obs.t_s) > params_.landing_loss_abort_s;
+  if (!g->site_fresh) return;
+  const Eigen::Vector3d p_F_D = site->pose.p_F_D();
+  const Eigen::Vector3d focus_F(0.0, 0.0, -params_.focus_altitude_m);
+  g->in_focus_region = (p_F_D - focus_F).norm() < params_.focus_radius_m;
+  g->heading_aligned = std::abs(YawOfBodyIn(site->pose)) < params_.heading_tolerance_rad;
+  g->in_landing_region =
+      p_F_D.z() >= -(params_.landing_altitude_m + params_.landing_region_tolerance_m);
+  const double K1 = dcbf_.params().K1;
+  const bool outside = phase_ == MissionPhase::kLanding && K1 > 0.0 &&
+                       p_F_D.head<2>().norm() > params_.funnel_abort_ratio / std::sqrt(K1);
+  if (!outside) outside_funnel_since_s_.reset();
+  if (outside && !outside_funnel_since_s_.has_value()) outside_funnel_since_s_ = obs.t_s;
+  g->outside_landing_funnel =
+      outside && obs.t_s - *outside_funnel_since_s_ >= params_.funnel_abort_delay_s;
+}
+
+}  // namespace cbfnav::core
