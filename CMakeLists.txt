@@ -41,6 +41,7 @@ add_subdirectory(core)
 add_subdirectory(estimation)
 add_subdirectory(sim)
 add_subdirectory(apps)
+include(CbfnavInstall)
 
 if(CBFNAV_BUILD_TESTS)
   enable_testing()

@@ -1,13 +1,27 @@
+include(GNUInstallDirs)
+
 # cbfnav_add_library(<module> SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
-#   One library target per module folder: cbfnav_<module>, aliased cbfnav::<module>,
-#   public headers under <module>/include/cbfnav/<module>/.
+#   One library target per module folder: cbfnav_<module>, aliased cbfnav::<module> (the name
+#   find_package(cbfnav) gives it too), public headers under <module>/include/cbfnav/<module>/,
+#   installed with its headers into the cbfnavTargets export (cmake/CbfnavInstall.cmake).
 function(cbfnav_add_library module)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   add_library(cbfnav_${module} ${ARG_SOURCES})
   add_library(cbfnav::${module} ALIAS cbfnav_${module})
+  set_target_properties(cbfnav_${module} PROPERTIES EXPORT_NAME ${module})
   target_include_directories(cbfnav_${module} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(cbfnav_${module} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  install(TARGETS cbfnav_${module} EXPORT cbfnavTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# cbfnav_install_app(<target>): a command-line program, installed into bin/.
+function(cbfnav_install_app target)
+  install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 # cbfnav_add_test(<name> SOURCES ... LIBS ... [LABELS ...])

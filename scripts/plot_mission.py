@@ -23,6 +23,7 @@ PHASE_COLOURS = {
     "approaching": "tab:orange",
     "landing": "tab:green",
     "touchdown": "tab:red",
+    "failsafe": "tab:purple",
     "landed": "black",
 }
 

@@ -6,10 +6,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "cbfnav/estimation/marker_localizer.h"
 #include "cbfnav/sim/camera/frame_recorder.h"
 #include "cbfnav/sim/mission/mission_config.h"
+#include "data_dir.h"
 #include "mission_output.h"
 
 namespace cbfnav::app {
@@ -21,9 +23,9 @@ std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
-// Runs the figure script (Python, matplotlib) on the output folder; 0 when it succeeded.
-int MakeFigures(const std::string& out_dir, bool quiet) {
-  const std::string script = std::string(CBFNAV_SOURCE_DIR) + "/scripts/plot_mission.py";
+// Runs the figure script (Python, matplotlib) on the output folder; true when it succeeded.
+bool MakeFigures(const std::string& out_dir, bool quiet) {
+  const std::string script = (DataDir() / "scripts" / "plot_mission.py").string();
   // Debian's interpreter, which has Debian's python3-matplotlib, even when another python3 comes
   // first on the PATH.
   const std::string python =
@@ -31,19 +33,29 @@ int MakeFigures(const std::string& out_dir, bool quiet) {
   const std::string command = python + " " + ShellQuote(script) + " " + ShellQuote(out_dir);
   const int status = std::system(command.c_str());
   if (status != 0) {
-    std::cerr << "cbfnav fly: the figure script failed (" << command << ")\n";
-    return 3;
+    std::cerr << "cbfnav fly: warning: the figure script failed (" << command << ")\n";
+    return false;
   }
   if (!quiet) std::cout << "figures: " << out_dir << "/figures/*.png\n";
-  return 0;
+  return true;
+}
+
+// summary.json, or an exception naming the file.
+void WriteSummary(const nlohmann::json& summary, const std::string& path) {
+  std::ofstream out(path);
+  out << summary.dump(2) << "\n";
+  out.close();
+  if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
 }  // namespace
 
 void AddFlyCommand(CLI::App* app, FlyCommand* o) {
   CLI::App* fly = app->add_subcommand("fly", "Fly one mission in simulation");
-  fly->add_option("--config", o->config, "Mission file (e.g. configs/setting1.yaml)")
+  fly->add_option("--config", o->config,
+                  "Mission file (e.g. configs/setting1.yaml, or setting1.yaml: the installed one)")
       ->required()
+      ->transform([](const std::string& path) { return ResolveConfig(path); })
       ->check(CLI::ExistingFile);
   fly->add_option("--backend", o->backend, "QP backend of the CBF filter (overrides the config)")
       ->check(CLI::IsMember(solvers::KnownQpSolverIds()));
@@ -59,7 +71,13 @@ void AddFlyCommand(CLI::App* app, FlyCommand* o) {
   fly->add_flag("--save-frames", o->save_frames,
                 "Write the camera view with detections drawn to OUT/camera.avi");
   fly->add_flag("!--no-plots", o->plots, "Skip the figures");
+  fly->add_flag("--strict", o->strict,
+                "A figure that cannot be made fails the command (exit 3) instead of a warning");
   fly->add_flag("--quiet", o->quiet, "No progress line");
+  fly->footer(
+      "Exit codes: 0 landed on the target; 1 the mission ended otherwise (returned to the base, "
+      "failsafe, crashed, timeout, ...); 2 bad input; 3 an output (trajectory.csv, summary.json, "
+      "camera.avi, or with --strict a figure) could not be written.");
 }
 
 int RunFly(const FlyCommand& o) {
@@ -74,6 +92,11 @@ int RunFly(const FlyCommand& o) {
     if (!o.filter.empty()) scenario.filter = o.filter;
     if (o.fallback != kFromConfig) scenario.filter_options.fallback_backend = o.fallback;
     if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+    if (o.save_frames && scenario.sensing != sim::Sensing::kCamera) {
+      throw std::invalid_argument(
+          "--save-frames records the camera's view, but the sensing is ideal (no images): "
+          "use --sensing camera, or drop --save-frames");
+    }
     simulation = std::make_unique<sim::MissionSimulation>(scenario);
   } catch (const std::exception& e) {
     std::cerr << "cbfnav fly: " << e.what() << "\n";
@@ -89,12 +112,14 @@ int RunFly(const FlyCommand& o) {
 
   std::unique_ptr<sim::FrameRecorder> recorder;
   sim::CameraPoseSource::FrameObserver observer;
-  if (o.save_frames && scenario.sensing == sim::Sensing::kCamera) {
-    recorder = std::make_unique<sim::FrameRecorder>(o.out + "/camera.avi", scenario.camera.rate_hz);
+  int frames_not_written = 0;
+  const std::string video_path = o.out + "/camera.avi";
+  if (o.save_frames) {
+    recorder = std::make_unique<sim::FrameRecorder>(video_path, scenario.camera.rate_hz);
     const estimation::CameraModel camera = scenario.camera.camera;
-    observer = [&recorder, camera](const cv::Mat& image,
-                                   const estimation::LocalizationFrame& frame) {
-      recorder->Write(estimation::Annotate(image, frame, camera));
+    observer = [&recorder, &frames_not_written, camera](
+                   const cv::Mat& image, const estimation::LocalizationFrame& frame) {
+      if (!recorder->Write(estimation::Annotate(image, frame, camera))) ++frames_not_written;
     };
   }
   const auto progress = [&](const sim::MissionProgress& p) {
@@ -116,10 +141,19 @@ int RunFly(const FlyCommand& o) {
   const nlohmann::json summary = SummaryJson(scenario, result);
   try {
     WriteTrajectoryCsv(result, o.out + "/trajectory.csv");
-    std::ofstream(o.out + "/summary.json") << summary.dump(2) << "\n";
+    WriteSummary(summary, o.out + "/summary.json");
   } catch (const std::exception& e) {
     std::cerr << "cbfnav fly: " << e.what() << "\n";
     return 3;
+  }
+  if (recorder) {
+    recorder.reset();  // closes the video
+    if (frames_not_written > 0 || !std::filesystem::exists(video_path)) {
+      std::cerr << "cbfnav fly: " << video_path << ": " << frames_not_written << " of "
+                << result.camera_frames << " frames could not be written (no MJPG writer in "
+                << "this OpenCV build, or the disk)\n";
+      return 3;
+    }
   }
   if (!o.quiet) {
     std::cout << "outcome: " << result.outcome << ", landing error "
@@ -127,11 +161,10 @@ int RunFly(const FlyCommand& o) {
               << " m/s, mission " << result.mission_time_s << " s, " << result.real_time_factor
               << "x real time\n"
               << "wrote " << o.out << "/trajectory.csv, " << o.out << "/summary.json"
-              << (recorder ? ", " + o.out + "/camera.avi" : std::string()) << "\n";
+              << (o.save_frames ? ", " + video_path : std::string()) << "\n";
   }
-  if (o.plots) {
-    if (const int status = MakeFigures(o.out, o.quiet); status != 0) return status;
-  }
+  // A landing with a failed figure is still a landing: a warning, unless --strict.
+  if (o.plots && !MakeFigures(o.out, o.quiet) && o.strict) return 3;
   return result.landed ? 0 : 1;
 }
 

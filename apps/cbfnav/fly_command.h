@@ -20,12 +20,15 @@ struct FlyCommand {
   long long seed = -1;
   bool save_frames = false;
   bool plots = true;
+  bool strict = false;
   bool quiet = false;
 };
 
 void AddFlyCommand(CLI::App* app, FlyCommand* options);
 
-/// Exit codes: 0 landed on the target, 1 the mission failed, 2 bad input, 3 output not written.
+/// Exit codes: 0 landed on the target; 1 the mission ended otherwise (also when the simulation
+/// stopped on an internal error); 2 bad input; 3 an output could not be written (a figure only
+/// with --strict: without it a failed figure is a warning).
 int RunFly(const FlyCommand& options);
 
 }  // namespace cbfnav::app

@@ -4,6 +4,7 @@
 
 #include "fly_command.h"
 #include "montecarlo_command.h"
+#include "reach_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"cbfnav: CBF-adaptive visual navigation of a UAV between two ground robots"};
@@ -12,6 +13,8 @@ int main(int argc, char** argv) {
   cbfnav::app::AddFlyCommand(&app, &fly);
   cbfnav::app::MonteCarloCommand montecarlo;
   cbfnav::app::AddMonteCarloCommand(&app, &montecarlo);
+  cbfnav::app::ReachCommand reach;
+  cbfnav::app::AddReachCommand(&app, &reach);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -19,5 +22,6 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("fly")) return cbfnav::app::RunFly(fly);
   if (app.got_subcommand("montecarlo")) return cbfnav::app::RunMonteCarlo(app, montecarlo);
+  if (app.got_subcommand("reach")) return cbfnav::app::RunReach(reach);
   return 2;
 }

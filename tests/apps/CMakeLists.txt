@@ -5,3 +5,7 @@ cbfnav_add_test(cbfnav_qp_test
   LABELS apps)
 target_compile_definitions(cbfnav_qp_test PRIVATE CBFNAV_QP_PATH="$<TARGET_FILE:cbfnav-qp>")
 add_dependencies(cbfnav_qp_test cbfnav-qp)
+cbfnav_add_test(cbfnav_fly_test SOURCES cbfnav_fly_test.cc LABELS apps)
+target_compile_definitions(cbfnav_fly_test PRIVATE CBFNAV_PATH="$<TARGET_FILE:cbfnav>"
+                           CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cbfnav_fly_test cbfnav)

@@ -149,7 +149,11 @@ TEST(DescendingCbf, GradientMatchesFiniteDifferences) {
   }
 }
 
-TEST(SwitchDescendingParams, ReproducesThePapersApproachingGains) {
+// The next two check that our reading of eq. (K1_K2) is consistent with the gains the paper
+// reports: the switching states those gains imply give them back. A round trip, not evidence
+// that our flights switch at the paper's states: docs/deviations.md ("The switching gains")
+// compares the gains flown here with the paper's.
+TEST(SwitchDescendingParams, RoundTripsThePapersApproachingGains) {
   // Paper, run 1 / run 2: the target was seen below the 1.75 m focus altitude, so K2 = 0, and
   // K1 = 2.38 / 2.94, i.e. the drone was sqrt(1/2.38) = 0.648 m / sqrt(1/2.94) = 0.583 m from
   // the target horizontally when it switched. Any altitude below 1.75 m gives K2 = 0.
@@ -162,7 +166,7 @@ TEST(SwitchDescendingParams, ReproducesThePapersApproachingGains) {
   }
 }
 
-TEST(SwitchDescendingParams, ReproducesThePapersLandingGains) {
+TEST(SwitchDescendingParams, RoundTripsThePapersLandingGains) {
   // Paper: landing switch with K3 = 0.35 gave K1 = 120.6, K2 = 4.2 (run 1) and K1 = 156.1,
   // K2 = 4.0 (run 2). Inverting eq. (K1_K2): l* = 1/K1 (r* = 9.1 cm / 8.0 cm) and
   // z* = -K3 - K2/e = -1.895 m / -1.822 m.

@@ -1,7 +1,7 @@
 # Tests of cbfnav_sim: the plant's physics, contact, wind, sensors, config, and the closed loop
 # with the controllers of cbfnav_core.
 foreach(name plant_physics_test contact_test wind_test sensors_test sim_config_test
-             attitude_loop_test closed_loop_test)
+             attitude_loop_test closed_loop_test frame_recorder_test)
   cbfnav_add_test(${name} SOURCES ${name}.cc LIBS cbfnav::sim)
 endforeach()
 # End-to-end missions of the paper's settings (issue 5).
@@ -9,6 +9,9 @@ cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::
 target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cbfnav_add_test(mission_config_test SOURCES mission_config_test.cc LIBS cbfnav::sim)
 target_compile_definitions(mission_config_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Far targets: reachable ones land, the others return to the base (issue 10).
+cbfnav_add_test(far_target_test SOURCES far_target_test.cc LIBS cbfnav::sim TIMEOUT 600)
+target_compile_definitions(far_target_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Monte Carlo campaigns (issue 6).
 cbfnav_add_test(campaign_test SOURCES campaign_test.cc LIBS cbfnav::sim)
 target_compile_definitions(campaign_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

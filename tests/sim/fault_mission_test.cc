@@ -152,7 +152,7 @@ TEST(SingleFrameDrops, TenPercentLostStillLands) {
 }
 
 TEST(WrongDetections, AreRejectedByTheInnovationGateAndTheMissionLands) {
-  // 1 m / 20 deg off: well beyond the 0.5 m gate, so each must be rejected.
+  // 1 m / 20 deg off: well beyond the 0.25 m gate, so each must be rejected.
   FaultSpec faults;
   faults.outlier_probability = 0.05;
   faults.outliers_at_s = {12.0, 18.0, 25.0};
@@ -186,11 +186,17 @@ TEST(WrongDetections, AreRejectedByTheInnovationGateAndTheMissionLands) {
 }
 
 TEST(WrongDetections, AtTheGatesSizeTheMissionStillLands) {
-  // 0.5 m / 20 deg: some fall inside the 0.5 m gate and are fused for a frame (docs/faults.md).
+  // Outliers exactly the gate's size (max_innovation_m, 0.25 m) and 20 deg off: with the
+  // rotation and the dead reckoning, some land just inside the gate and are fused for a frame,
+  // the others are rejected (docs/faults.md); either way the mission lands.
   FaultSpec faults;
   faults.outlier_probability = 0.02;
+  faults.outlier_offset_m = Setting1().autopilot.navigation.max_innovation_m;
+  ASSERT_EQ(faults.outlier_offset_m, 0.25);
   const MissionResult r = FlyAndExpectASafeLanding(faults);
+  ASSERT_GT(r.faults_injected.outliers, 20);
   EXPECT_GT(r.poses_rejected, 0);
+  EXPECT_LT(r.poses_rejected, 2 * r.faults_injected.outliers);  // not every frame: some fused
 }
 
 TEST(LateFrames, AreDroppedInStampOrderAndTheMissionLands) {

@@ -28,14 +28,16 @@ bool TargetSeenOnAscent(const ReachParams& params, const Eigen::Vector2d& p_W_T_
                                                            height * height)));
     return offset <= radius - margin_m;
   };
-  constexpr int kSteps = 400;
+  constexpr double kStep_m = 1e-3;  // the path's sampling, along and up
   const double a0 = params.takeoff_altitude_m;
   const double r0 = VcbfHorizontalReach(params.vcbf, u_W, a0);
-  for (int k = 0; k <= kSteps; ++k) {  // out at the take-off altitude
-    if (seen_from(r0 * k / kSteps, a0)) return true;
+  const int out_steps = static_cast<int>(std::ceil(r0 / kStep_m));
+  for (int k = 0; k <= out_steps; ++k) {  // out at the take-off altitude
+    if (seen_from(r0 * k / std::max(out_steps, 1), a0)) return true;
   }
-  for (int k = 0; k <= kSteps; ++k) {  // up the cone's edge to the ceiling
-    const double a = a0 + (params.max_altitude_m - a0) * k / kSteps;
+  const int up_steps = static_cast<int>(std::ceil((params.max_altitude_m - a0) / kStep_m));
+  for (int k = 0; k <= up_steps; ++k) {  // up the cone's edge to the ceiling
+    const double a = a0 + (params.max_altitude_m - a0) * k / std::max(up_steps, 1);
     if (seen_from(VcbfHorizontalReach(params.vcbf, u_W, a), a)) return true;
   }
   return false;

@@ -24,10 +24,15 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
 void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("takeoff_altitude_m", &p->takeoff_altitude_m);
   f.Number("max_altitude_m", &p->max_altitude_m);
+  f.Number("ceiling_gain_per_s", &p->ceiling_gain_per_s);
   f.Vector("u_D_apriori_mps", p->u_D_apriori);
   f.Vector("p_D_C_m", p->vcbf.p_D_C);
   f.Degrees("theta_f_deg", &p->vcbf.theta_f_rad, 1.0, 179.0);
   f.Number("alpha_v_per_s", &p->alpha_v);
+  f.Integer("switch_min_frames", &p->switch_min_frames);
+  f.Degrees("switch_max_off_axis_deg", &p->switch_max_off_axis_rad, 0.0, 89.9);
+  f.Number("ascent_stall_distance_m", &p->ascent_stall_distance_m);
+  f.Number("ascent_stall_time_s", &p->ascent_stall_time_s);
   f.Number("focus_altitude_m", &p->focus_altitude_m);
   f.Number("landing_altitude_m", &p->landing_altitude_m);
   f.Number("focus_radius_m", &p->focus_radius_m);
@@ -47,7 +52,9 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("land_detect_time_s", &p->land_detect_time_s);
   f.Vector("v_max_mps", p->v_max_mps);
   f.Number("pose_timeout_s", &p->pose_timeout_s);
+  f.Number("pose_trust_s", &p->pose_trust_s);
   f.Number("climb_after_s", &p->climb_after_s);
+  f.Number("failsafe_after_s", &p->failsafe_after_s);
   f.Number("landing_loss_abort_s", &p->landing_loss_abort_s);
   f.RejectUnknownKeys();
   f.Check(p->Validate());

@@ -324,7 +324,10 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
 
   result.mission_time_s = motors_off_s.value_or(plant.time_s());
   if (result.touchdown) {
-    result.landing_error_m = result.touchdown->p_T_D.head<2>().norm();
+    // From the origin of the site the mission was landing on (W after a return to the base).
+    const bool on_base = autopilot.mission().site() == core::LandingSite::kBase;
+    result.landing_error_m =
+        (on_base ? result.touchdown->p_W_D : result.touchdown->p_T_D).head<2>().norm();
     result.touchdown_speed_mps = result.touchdown->vertical_speed_mps;
   }
   if (result.outcome.empty()) result.outcome = LandingOutcome(autopilot.mission(), result, plant);

@@ -127,6 +127,17 @@ void YamlFields::Seed(const char* key, std::uint64_t* value) {
   }
 }
 
+void YamlFields::Integer(const char* key, int* value) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
+    *value = n.as<int>();
+  } catch (const YAML::Exception&) {
+    Fail(key, n, "an integer");
+  }
+}
+
 void YamlFields::Vector(const char* key, Eigen::Ref<Eigen::VectorXd> value) {
   if (const YAML::Node n = Find(key)) ReadVector(key, n, value);
 }

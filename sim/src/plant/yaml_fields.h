@@ -28,6 +28,8 @@ class YamlFields {
   /// A map of scalar values read as strings (e.g. a backend's options).
   void StringMap(const char* key, std::map<std::string, std::string>* value);
   void Seed(const char* key, std::uint64_t* value);
+  /// A whole number (ranges are the struct's Validate()'s to check).
+  void Integer(const char* key, int* value);
   void Vector(const char* key, Eigen::Ref<Eigen::VectorXd> value);
   /// A vector in degrees (or degrees per second) stored in radians.
   void VectorDegrees(const char* key, Eigen::Ref<Eigen::VectorXd> value_rad);

@@ -96,7 +96,9 @@ struct MissionResult {
   std::string outcome;
   bool landed = false;          ///< landed and at rest on the target's platform
   std::optional<Touchdown> touchdown;  ///< the landing's first contact
-  double landing_error_m = 0.0; ///< horizontal distance from T's origin at touchdown
+  /// Horizontal distance at touchdown from the origin of the site landed on (T, or W after a
+  /// return to the base), m.
+  double landing_error_m = 0.0;
   double touchdown_speed_mps = 0.0;
   double mission_time_s = 0.0;  ///< until motors off (or the end of the run)
   std::vector<core::PhaseSwitch> switches;
