@@ -14,6 +14,7 @@
 #include "cbfnav/sim/plant/denormals.h"
 #include "cbfnav/sim/plant/quadrotor_plant.h"
 #include "cbfnav/sim/sensors/ideal_pose_sensor.h"
+#include "cbfnav/core/navigation/relative_navigator.h"
 #include "cbfnav/sim/sensors/imu_sensor.h"
 #include "cbfnav/sim/sim_config.h"
 #include "cbfnav/sim/wind/dryden_wind.h"
@@ -52,6 +53,7 @@ class AscendingFlight {
     plant_.Reset(plant_.RestingState(0.0, 0.0, 0.0));
     wind_.Reset();
     imu_.Reset();
+    navigator_.Reset();
     pose_sensor_.Reset();
     controller_.Reset();
     has_sample_ = false;
@@ -65,18 +67,20 @@ class AscendingFlight {
     if (const auto pose = pose_sensor_.Poll(t, truth); pose && pose->base.valid) {
       request_.p = pose->base.p_D_F;  // p_D^W, the argument of eq. (vcbf)
     }
-    if (const std::optional<core::InertialState> sample = imu_.Poll(t, truth)) {
+    if (const std::optional<core::ImuSample> sample = imu_.Poll(t, plant_)) {
+      navigator_.AddImu(*sample);
+      const core::InertialState state = navigator_.StateIn(core::RobotFrame::kBase);
       // Lift off vertically first, as the mission's take-off does: tilting toward the target
       // with a foot still on the base makes the drone pivot on it in the wind.
       request_.u_nom = request_.p.z() < kLiftOffHeight_m ? kClimb : kTowardTarget;
       filter_->Filter(request_, &filtered_);
       bad_filter_results_ += filtered_.status == core::FilterStatus::kHold ||
                              filtered_.status == core::FilterStatus::kInvalidInput;
-      const core::FlightSetpoint setpoint{sample->q_i_D * filtered_.u, 0.0};  // eq. (des_vel)
+      const core::FlightSetpoint setpoint{state.q_i_D * filtered_.u, 0.0};  // eq. (des_vel)
       const double dt = has_sample_ ? sample->stamp_s - last_stamp_s_ : 0.0;
       has_sample_ = true;
       last_stamp_s_ = sample->stamp_s;
-      command_ = controller_.Step(*sample, setpoint, dt);
+      command_ = controller_.Step(state, setpoint, dt);
     }
     plant_.Step(command_.rotors.speed_radps, wind_.Step());
   }
@@ -96,12 +100,16 @@ class AscendingFlight {
   const sim::QuadrotorPlant& plant() const { return plant_; }
 
  private:
+  // The loops are timed here, not the navigation: the IMU also measures the velocity.
   static sim::SimConfig Config(bool noisy_imu) {
     sim::SimConfig config;
+    config.imu.model = sim::ImuModel::kIdealVelocity;
     if (!noisy_imu) {
       config.imu.velocity_noise_mps.setZero();
-      config.imu.attitude_noise_rad = 0.0;
-      config.imu.gyro_noise_radps = 0.0;
+      config.imu.accel = {};
+      config.imu.gyro = {};
+      config.imu.attitude.magnetometer_noise_rad = 0.0;
+      config.imu.attitude.heading_offset_rad = config.imu.attitude.heading_random_walk = 0.0;
     }
     return config;
   }
@@ -115,6 +123,7 @@ class AscendingFlight {
   sim::QuadrotorPlant plant_;
   sim::DrydenWind wind_;
   sim::ImuSensor imu_;
+  core::RelativeNavigator navigator_;
   sim::IdealPoseSensor pose_sensor_;
   core::FlightController controller_;
   core::VisualLockingCbf barrier_;

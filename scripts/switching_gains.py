@@ -42,10 +42,18 @@ def main():
     args = parser.parse_args()
     print("| setting | min ring (m) | switch | r* (m) | z* (m) | K1 | K2 | paper K1 | paper K2 |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    outcomes = []
     with tempfile.TemporaryDirectory() as workdir:
         for setting in ("setting1", "setting2"):
             for ring in (None, 0.0):
                 summary = fly(args.cbfnav, setting, args.sensing, ring, workdir)
+                aborts = sum(1 for s in summary["switches"] if s["from"] == "landing" and
+                             s["to"] == "approaching")
+                outcomes.append("%s, min ring %s: %s %.4f m from the target after %d landing "
+                                "abort(s), %.1f s" % (setting, "0.2" if ring is None else "0",
+                                                      summary["outcome"],
+                                                      summary["landing_error_m"] or float("nan"),
+                                                      aborts, summary["mission_time_s"]))
                 for s in summary["switches"]:
                     if s["to"] not in ("approaching", "landing") or s["site"] != "target":
                         continue
@@ -55,6 +63,9 @@ def main():
                         setting, "0.2" if ring is None else "0", s["to"], s["t_s"],
                         math.hypot(p[0], p[1]), p[2], s["K1"], s["K2"], paper[0], paper[1]))
                 sys.stdout.flush()
+    print()
+    for line in outcomes:
+        print("- " + line)
 
 
 if __name__ == "__main__":

@@ -51,14 +51,42 @@ wind:
   sample_rate_hz: 100                      # shaping filters' rate, interpolated in between
   seed: 1
 
-imu:                                       # velocity, attitude and body rate as PX4 reports them
-  rate_hz: 1000
-  velocity_noise_mps: [0.01, 0.01, 0.01]
+imu:                                       # the flight controller's IMU and attitude estimate
+  # model: mems reports specific force and body rate with a MEMS part's errors, and the flight
+  # controller's attitude; ideal_velocity adds the true velocity with white noise (the sensor
+  # cbfnav had before issue 12, kept for comparison). docs/navigation.md documents the model.
+  model: mems
+  rate_hz: 1000                            # PX4 publishes the IMU at 1 kHz on Pixhawk 6C/6X
+  # Bosch BMI088 (on Pixhawk 6C/6X), data sheet BST-BMI088-DS001 rev. 1.4 (2018):
+  accel:
+    noise_density_mps2_per_sqrt_hz: 1.7e-3 # 175 ug/sqrt(Hz), the data sheet's typical output noise
+    # The data sheet's zero-g offset is +-20 mg before calibration; PX4's accelerometer
+    # calibration removes the constant part, and 3 mg (0.03 m/s^2) of residual and turn-on
+    # repeatability per run is our assumption.
+    turn_on_bias_sigma_mps2: 0.03
+    # Our assumption for the in-run drift (the data sheet gives only the offset's temperature
+    # coefficient, 0.2 mg/K: a few kelvin over a flight).
+    bias_random_walk_mps2_per_sqrt_s: 1.0e-3
+    scale_error_sigma: 0.005               # sensitivity tolerance, after calibration (ours)
+    misalignment_sigma_deg: 0.29           # cross-axis sensitivity 0.5 % (data sheet, typical)
+  gyro:
+    noise_density_dps_per_sqrt_hz: 0.014   # rate noise density 0.014 dps/sqrt(Hz) (data sheet)
+    # Zero-rate offset +-1 dps before calibration; PX4 calibrates the gyroscope at every boot, at
+    # rest: 0.1 dps of residual (ours).
+    turn_on_bias_sigma_dps: 0.1
+    bias_random_walk_dps_per_sqrt_s: 5.7e-4  # from the data sheet's bias stability, 2 dps/h
+    scale_error_sigma: 0.01                # sensitivity tolerance +-1 % (data sheet)
+    misalignment_sigma_deg: 0.57           # cross-axis sensitivity +-1 % (data sheet)
+  attitude:                                # the flight controller's attitude estimate: a
+                                           # complementary filter on these sensors (ours)
+    tilt_time_constant_s: 5                # roll/pitch levelled toward the accelerometer
+    gyro_bias_time_constant_s: 60          # its integral term learns the gyro bias
+    heading_time_constant_s: 10            # heading steered toward the magnetometer's
+    magnetometer_noise_deg: 0.57           # 0.01 rad, white
+    heading_offset_deg: 20                 # N's heading from the base's x axis at the start
+    heading_random_walk_deg_per_sqrt_s: 0.057  # the magnetometer heading's drift, 1e-3 rad/sqrt(s)
+  velocity_noise_mps: [0.01, 0.01, 0.01]   # ideal_velocity only
   velocity_bias_mps: [0.0, 0.0, 0.0]
-  attitude_noise_deg: 0.1146               # 0.002 rad
-  attitude_bias_deg: [0.0, 0.0, 0.0]
-  gyro_noise_dps: 0.1719                   # 0.003 rad/s
-  gyro_bias_dps: [0.0, 0.0, 0.0]
   seed: 2
 
 pose_sensor:                               # the ideal relative-pose sensor (W and T seen from D)

@@ -10,15 +10,24 @@
 namespace cbfnav::core {
 namespace {
 
-InertialState LevelAtRest(double t) {
-  InertialState s;
+// The flight controller's sample of a level drone at rest: 1 g up, no rotation.
+ImuSample LevelAtRest(double t) {
+  ImuSample s;
   s.stamp_s = t;
+  s.specific_force_D = {0.0, 0.0, -kGravity_mps2};
   return s;
+}
+
+// Params without the ground alignment, so a test's first step flies.
+AutopilotParams NoAlignment() {
+  AutopilotParams p;
+  p.ground_alignment_s = 0.0;
+  return p;
 }
 
 TEST(Autopilot, OnTheBaseWithoutMarkersItClimbs) {
   // GIVEN a level drone at rest that has not seen the markers yet
-  Autopilot autopilot(AutopilotParams{}, MakeSafetyFilter("cbf_qp"));
+  Autopilot autopilot(NoAlignment(), MakeSafetyFilter("cbf_qp"));
   autopilot.OnImu(LevelAtRest(0.0));
   // WHEN the autopilot steps
   const AutopilotOutput& out = autopilot.Step(0.0, 0.001);
@@ -33,7 +42,7 @@ TEST(Autopilot, OnTheBaseWithoutMarkersItClimbs) {
 }
 
 TEST(Autopilot, RunsThePositionLoopAtItsRate) {
-  Autopilot autopilot(AutopilotParams{}, MakeSafetyFilter("cbf_qp"));  // 100 Hz
+  Autopilot autopilot(NoAlignment(), MakeSafetyFilter("cbf_qp"));  // 100 Hz
   int position_steps = 0;
   for (int k = 0; k < 1000; ++k) {  // one second at 1 kHz
     autopilot.OnImu(LevelAtRest(0.001 * k));
@@ -42,12 +51,31 @@ TEST(Autopilot, RunsThePositionLoopAtItsRate) {
   EXPECT_EQ(position_steps, 100);
 }
 
-TEST(Autopilot, BrokenSensorDataNeverReachesTheMotors) {
+TEST(Autopilot, StandsStillWhileItAlignsOnTheGround) {
+  // GIVEN the default 2 s ground alignment
   Autopilot autopilot(AutopilotParams{}, MakeSafetyFilter("cbf_qp"));
+  // WHEN it steps on a resting IMU THEN the motors stay off and no loop runs until 2 s ...
+  int position_steps = 0;
+  for (int k = 0; k < 2000; ++k) {
+    autopilot.OnImu(LevelAtRest(0.001 * k));
+    const AutopilotOutput& out = autopilot.Step(0.001 * k, 0.001);
+    ASSERT_EQ(out.rotor_speed_radps, Eigen::Vector4d::Zero()) << k;
+    position_steps += out.position_step ? 1 : 0;
+  }
+  EXPECT_EQ(position_steps, 0);
+  // ... and the navigator has held the velocity at zero
+  EXPECT_LT(autopilot.navigator().filter().v_N().norm(), 1e-3);
+  autopilot.OnImu(LevelAtRest(2.0));
+  EXPECT_TRUE(autopilot.Step(2.0, 0.001).position_step);  // then take-off begins
+  EXPECT_GT(autopilot.output().rotor_speed_radps.minCoeff(), 0.0);
+}
+
+TEST(Autopilot, BrokenSensorDataNeverReachesTheMotors) {
+  Autopilot autopilot(NoAlignment(), MakeSafetyFilter("cbf_qp"));
   for (int k = 0; k < 200; ++k) {
-    InertialState imu = LevelAtRest(0.001 * k);
-    if (k % 3 == 0) imu.v_i.x() = NAN;
-    if (k % 5 == 0) imu.q_i_D.coeffs().setConstant(NAN);
+    ImuSample imu = LevelAtRest(0.001 * k);
+    if (k % 3 == 0) imu.specific_force_D.x() = NAN;
+    if (k % 5 == 0) imu.q_N_D.coeffs().setConstant(NAN);
     autopilot.OnImu(imu);
     RelativePoseMeasurement pose;
     pose.stamp_s = 0.001 * k;

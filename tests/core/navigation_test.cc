@@ -1,8 +1,10 @@
 // Relative navigation: heading alignment of the IMU's frame with a robot frame, propagation of a
-// late pose with the IMU's velocity, latency-correct attitude lookup, outlier rejection, and the
-// input checks: stamp order for poses and IMU samples, NaN rejected and counted.
+// late pose with the IMU's velocity, latency-correct attitude lookup, outlier rejection, the
+// input checks (stamp order for poses and IMU samples, NaN rejected and counted), and the
+// inertial filter's covariance: growth without fixes as its model predicts, bias convergence.
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -13,11 +15,15 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-InertialState Imu(double t, double yaw_N, const Eigen::Vector3d& v_N) {
-  InertialState s;
+// A level, unaccelerated drone at yaw_N in N whose IMU also measures its velocity v_N exactly
+// (as the ideal_velocity model does), so the filter's velocity is v_N.
+ImuSample Imu(double t, double yaw_N, const Eigen::Vector3d& v_N) {
+  ImuSample s;
   s.stamp_s = t;
-  s.q_i_D = Eigen::Quaterniond(YawRotation(yaw_N));
-  s.v_i = v_N;
+  s.q_N_D = Eigen::Quaterniond(YawRotation(yaw_N));
+  s.specific_force_D = {0.0, 0.0, -kGravity_mps2};
+  s.v_N = v_N;
+  s.v_N_sigma_mps = 1e-6;
   return s;
 }
 
@@ -48,7 +54,7 @@ TEST(RelativeNavigator, AlignsTheImuFrameWithTheTargetByHeading) {
   EXPECT_NEAR(*nav.HeadingOffset(RobotFrame::kTarget), 90.0 * kDeg, 1e-12);
   // THEN the IMU's velocity along X_N is along Y_T, and the attitude is the drone's yaw in T
   const InertialState in_T = nav.StateIn(RobotFrame::kTarget);
-  EXPECT_NEAR((in_T.v_i - Eigen::Vector3d(0.0, 1.0, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((in_T.v_i - Eigen::Vector3d(0.0, 1.0, 0.0)).norm(), 0.0, 1e-6);
   EXPECT_NEAR(HeadingOf(in_T.R_i_D()), 100.0 * kDeg, 1e-12);
   // and the base, never seen, has no offset and the identity alignment
   EXPECT_FALSE(nav.HeadingOffset(RobotFrame::kBase).has_value());
@@ -62,7 +68,7 @@ TEST(RelativeNavigator, PropagatesALatePoseWithTheImuVelocity) {
   nav.AddPose(TargetSeen(0.0, {0.5, 0.2, -1.5}, 0.0));
   const auto target = nav.Frame(RobotFrame::kTarget);
   ASSERT_TRUE(target.has_value());
-  EXPECT_NEAR((target->pose.p_F_D() - Eigen::Vector3d(0.55, 0.2, -1.5)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((target->pose.p_F_D() - Eigen::Vector3d(0.55, 0.2, -1.5)).norm(), 0.0, 1e-6);
   EXPECT_EQ(target->stamp_s, 0.0);  // the age stays the measurement's
 }
 
@@ -78,7 +84,7 @@ TEST(RelativeNavigator, UsesTheAttitudeAtTheImageTimeNotTheArrivalTime) {
 }
 
 TEST(RelativeNavigator, RejectsAJumpAndRestartsAfterFiveInARow) {
-  RelativeNavigator nav;  // max_innovation_m = 0.25
+  RelativeNavigator nav;  // innovation gate: NIS 25 (4 degrees of freedom)
   nav.AddImu(Imu(0.0, 0.0, Eigen::Vector3d::Zero()));
   EXPECT_TRUE(nav.AddPose(TargetSeen(0.0, {0.0, 0.0, -1.0}, 0.0)));
   // A detection 2 m away from where the drone must be: an outlier
@@ -122,12 +128,12 @@ TEST(RelativeNavigator, DropsAFrameOlderThanTheNewestFusedOneAndNeverGoesBackInT
   auto target = nav.Frame(RobotFrame::kTarget);
   ASSERT_TRUE(target.has_value());
   EXPECT_EQ(target->stamp_s, 0.10);
-  EXPECT_NEAR(target->pose.p_F_D().x(), 0.6, 1e-9);
+  EXPECT_NEAR(target->pose.p_F_D().x(), 0.6, 1e-6);
   // A newer frame is fused as usual (taken at 0.15 s at x = 0.55, propagated to 0.6).
   EXPECT_TRUE(nav.AddPose(TargetSeen(0.15, {0.55, 0.0, -1.5}, 0.0)));
   target = nav.Frame(RobotFrame::kTarget);
   EXPECT_EQ(target->stamp_s, 0.15);
-  EXPECT_NEAR(target->pose.p_F_D().x(), 0.6, 1e-9);
+  EXPECT_NEAR(target->pose.p_F_D().x(), 0.6, 1e-6);
   // The stamp order is per frame: the base, never seen, takes a frame of any age.
   RelativePoseMeasurement base_only;
   base_only.stamp_s = 0.02;
@@ -166,33 +172,126 @@ TEST(RelativeNavigator, RejectsAndCountsNanPosesWithoutTouchingTheEstimate) {
   ASSERT_TRUE(target.has_value());
   EXPECT_EQ(target->stamp_s, 0.0);
   EXPECT_NEAR((target->pose.p_F_D() - Eigen::Vector3d(0.2, 0.0, -1.0)).norm(), 0.0, 1e-12);
-  // A NaN covariance is an unknown one: the pose itself is used.
+  // A NaN covariance is an unknown one: the pose itself is used, with the noise floors.
   RelativePoseMeasurement nan_covariance = TargetSeen(0.03, {0.21, 0.0, -1.0}, 0.0);
   nan_covariance.target.covariance(0, 0) = NAN;
   EXPECT_TRUE(nav.AddPose(nan_covariance));
-  EXPECT_TRUE(nav.Frame(RobotFrame::kTarget)->pose.covariance.isZero(0.0));
+  EXPECT_TRUE(nav.Frame(RobotFrame::kTarget)->pose.covariance.allFinite());
+  EXPECT_GT(nav.Frame(RobotFrame::kTarget)->pose.p_F_D().x(), 0.2);
 }
 
 TEST(RelativeNavigator, RejectsAndCountsNanAndOutOfOrderImuSamples) {
   RelativeNavigator nav;
   EXPECT_TRUE(nav.AddImu(Imu(0.000, 0.0, {0.1, 0.0, 0.0})));
   EXPECT_TRUE(nav.AddImu(Imu(0.010, 0.0, {0.1, 0.0, 0.0})));
-  InertialState nan_rate = Imu(0.011, 0.0, {5.0, 0.0, 0.0});
+  ImuSample nan_rate = Imu(0.011, 0.0, {5.0, 0.0, 0.0});
   nan_rate.omega_D.x() = NAN;
-  InertialState nan_attitude = Imu(0.012, 0.0, {5.0, 0.0, 0.0});
-  nan_attitude.q_i_D.x() = NAN;
-  InertialState nan_stamp = Imu(NAN, 0.0, {5.0, 0.0, 0.0});
-  for (const auto& bad : {nan_rate, nan_attitude, nan_stamp, Imu(0.005, 0.0, {5.0, 0.0, 0.0})}) {
+  ImuSample nan_attitude = Imu(0.012, 0.0, {5.0, 0.0, 0.0});
+  nan_attitude.q_N_D.x() = NAN;
+  ImuSample nan_force = Imu(0.013, 0.0, {5.0, 0.0, 0.0});
+  nan_force.specific_force_D.z() = NAN;
+  ImuSample nan_velocity = Imu(0.014, 0.0, {NAN, 0.0, 0.0});
+  ImuSample nan_stamp = Imu(NAN, 0.0, {5.0, 0.0, 0.0});
+  for (const auto& bad : {nan_rate, nan_attitude, nan_force, nan_velocity, nan_stamp,
+                          Imu(0.005, 0.0, {5.0, 0.0, 0.0})}) {
     EXPECT_FALSE(nav.AddImu(bad));
   }
-  EXPECT_EQ(nav.rejected_imu_count(), 4);
+  EXPECT_EQ(nav.rejected_imu_count(), 6);
   // The last good sample stands for the loops ...
-  EXPECT_EQ(nav.StateIn(RobotFrame::kBase).v_i, Eigen::Vector3d(0.1, 0.0, 0.0));
+  EXPECT_NEAR((nav.StateIn(RobotFrame::kBase).v_i - Eigen::Vector3d(0.1, 0.0, 0.0)).norm(), 0.0,
+              1e-6);
   EXPECT_TRUE(nav.StateIn(RobotFrame::kBase).omega_D.allFinite());
   // ... and the dead reckoning integrates only good samples: 0.1 m/s for 0.02 s.
   EXPECT_TRUE(nav.AddImu(Imu(0.020, 0.0, {0.1, 0.0, 0.0})));
   EXPECT_TRUE(nav.AddPose(TargetSeen(0.0, {0.0, 0.0, -1.0}, 0.0)));
-  EXPECT_NEAR(nav.Frame(RobotFrame::kTarget)->pose.p_F_D().x(), 0.002, 1e-12);
+  EXPECT_NEAR(nav.Frame(RobotFrame::kTarget)->pose.p_F_D().x(), 0.002, 1e-6);
+}
+
+// A hovering drone's IMU without a velocity measurement: level at yaw 0, unaccelerated, its
+// accelerometer reading gravity plus `bias_D` and white noise of the filter's own density.
+class HoverImu {
+ public:
+  HoverImu(const Eigen::Vector3d& bias_D, double noise_density, std::uint64_t seed)
+      : bias_(bias_D), sigma_(noise_density * std::sqrt(1000.0)), rng_(seed) {}
+  ImuSample At(double t) {
+    ImuSample s;
+    s.stamp_s = t;
+    s.specific_force_D = Eigen::Vector3d(0.0, 0.0, -kGravity_mps2) + bias_ +
+                         sigma_ * Eigen::Vector3d(normal_(rng_), normal_(rng_), normal_(rng_));
+    return s;
+  }
+
+ private:
+  Eigen::Vector3d bias_;
+  double sigma_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> normal_;
+};
+
+TEST(RelativeNavigator, PositionUncertaintyGrowsWithoutFixesAndShrinksWithOne) {
+  RelativeNavigator nav;
+  HoverImu imu(Eigen::Vector3d::Zero(), nav.filter().params().accel_noise_density, 1);
+  for (int k = 0; k <= 2000; ++k) {  // 2 s of fixes at 30 Hz
+    nav.AddImu(imu.At(0.001 * k));
+    if (k % 33 == 0) nav.AddPose(TargetSeen(0.001 * k, {0.0, 0.0, -1.0}, 0.0));
+  }
+  const double with_fixes = nav.Frame(RobotFrame::kTarget)->position_sigma_m;
+  for (int k = 2001; k <= 5000; ++k) nav.AddImu(imu.At(0.001 * k));  // 3 s without
+  const double blind = nav.Frame(RobotFrame::kTarget)->position_sigma_m;
+  nav.AddPose(TargetSeen(5.0, {0.0, 0.0, -1.0}, 0.0));
+  const double again = nav.Frame(RobotFrame::kTarget)->position_sigma_m;
+  EXPECT_LT(with_fixes, 0.012);
+  EXPECT_GT(blind, 3.0 * with_fixes);
+  EXPECT_LT(again, 0.5 * blind);
+}
+
+TEST(RelativeNavigator, LearnsAWrongInitialAccelerometerBiasFromTheMarkers) {
+  // GIVEN an accelerometer 0.05 / -0.03 / 0.04 m/s^2 off (5 mg: what the filter starts without)
+  const Eigen::Vector3d bias_D(0.05, -0.03, 0.04);
+  RelativeNavigator nav;
+  HoverImu imu(bias_D, nav.filter().params().accel_noise_density, 2);
+  // WHEN it hovers for 20 s, seeing the target at 30 Hz
+  for (int k = 0; k <= 20000; ++k) {
+    nav.AddImu(imu.At(0.001 * k));
+    if (k % 33 == 0) nav.AddPose(TargetSeen(0.001 * k, {0.0, 0.0, -1.0}, 0.0));
+  }
+  // THEN the filter has learnt the bias and the velocity is zero, within a few mm/s^2 and mm/s
+  EXPECT_LT((nav.filter().accel_bias_D() - bias_D).norm(), 0.005)
+      << nav.filter().accel_bias_D().transpose();
+  EXPECT_LT(nav.filter().v_N().norm(), 0.005);
+}
+
+TEST(InertialFilter, DriftsWithoutFixesAsItsCovarianceSays) {
+  // Many runs of 3 s without a fix, each with an accelerometer bias drawn from the filter's own
+  // prior and white noise of its own density: the spread of the position error over the runs is
+  // what the propagated covariance predicts.
+  const InertialFilterParams params;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  constexpr int kRuns = 400;
+  double sum_error2 = 0.0, sum_variance = 0.0;
+  for (int run = 0; run < kRuns; ++run) {
+    InertialFilter filter(params);
+    const Eigen::Vector3d bias =
+        params.initial_accel_bias_sigma * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    const Eigen::Vector3d v0 =
+        params.initial_velocity_sigma_mps * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    filter.StartFrame(0, Eigen::Vector3d::Zero(), 0.0, Eigen::Matrix3d::Zero(), 0.0);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = v0;  // truth, relative to the frame
+    const double sigma = params.accel_noise_density * std::sqrt(1000.0);
+    for (int k = 0; k < 3000; ++k) {
+      const Eigen::Vector3d f =
+          Eigen::Vector3d(0.0, 0.0, -kGravity_mps2) + bias +
+          sigma * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      filter.Predict(f, Eigen::Matrix3d::Identity(), 0.001);
+      p += v * 0.001;  // the truth does not accelerate; the filter reads the bias as motion
+    }
+    sum_error2 += (filter.y_N(0) - p).squaredNorm();
+    sum_variance += filter.position_covariance(0).trace();
+  }
+  const double ratio = std::sqrt(sum_error2 / sum_variance);
+  EXPECT_GT(ratio, 0.9);
+  EXPECT_LT(ratio, 1.1);
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ TEST_P(HoverWithUnknownMass, VelocityErrorConvergesAndMassEstimateSettles) {
   // and a drone 30% lighter, nominal or 30% heavier than the X500's 2 kg
   const double mass = GetParam();
   SimConfig config = CalmConfig();
-  config.imu = ImuParams{};  // noise on: 1 cm/s, 0.002 rad, 0.003 rad/s
+  config.imu = NoisyWithoutBiases();  // the BMI088's noise, and 1 cm/s on the velocity
   config.plant.mass_kg = mass;
   const core::FlightControllerParams params = core::FlightControllerParams::Tuned();
   ClosedLoop loop(config, params, InFreeAir());
@@ -115,8 +115,9 @@ class VelocityStepInWind : public ::testing::TestWithParam<StepCase> {};
 
 TEST_P(VelocityStepInWind, IsTrackedWithinTheBound) {
   // GIVEN the tuned loops hovering for 10 s in the paper's 5 m/s of wind with Dryden turbulence
-  // (sigma_u = 0.98 m/s) and a noisy IMU
-  const SimConfig config;
+  // (sigma_u = 0.98 m/s) and a noisy IMU (the BMI088 with its errors, 1 cm/s on the velocity)
+  SimConfig config;
+  config.imu = WithVelocity(config.imu);
   ClosedLoop loop(config, core::FlightControllerParams::Tuned(), InFreeAir());
   loop.Run(10.0, Eigen::Vector3d::Zero());
   // WHEN a 0.1 m/s step (the paper's velocity bound) is commanded for 10 s
@@ -163,10 +164,10 @@ TEST(ClosedLoopFaults, NanFromTheImuNeverReachesTheMotors) {
   loop.Run(10.0, Eigen::Vector3d::Zero());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double t_fault = loop.plant().time_s();
-  loop.corrupt_sample = [&](core::InertialState* s) {
+  loop.corrupt_sample = [&](core::ImuSample* s) {
     if (s->stamp_s >= t_fault && s->stamp_s < t_fault + 0.05) {
-      s->v_i.x() = nan;
-      s->q_i_D.coeffs().setConstant(nan);
+      s->v_N->x() = nan;
+      s->q_N_D.coeffs().setConstant(nan);
     }
   };
   bool flagged = false;
@@ -175,9 +176,10 @@ TEST(ClosedLoopFaults, NanFromTheImuNeverReachesTheMotors) {
     flagged = flagged || l.command().input_invalid();
     finite = finite && l.command().rotors.speed_radps.allFinite();
   });
-  // THEN the safe commands were used (and flagged), the rotors stayed finite, and the hover
-  // recovered: 50 ms of held thrust and zero torque disturb little.
-  EXPECT_TRUE(flagged);
+  // THEN the navigator rejected every broken sample (the last good one stood for the loops, so
+  // the controller never saw one), the rotors stayed finite, and the hover recovered.
+  EXPECT_NEAR(loop.navigator().rejected_imu_count(), 50, 1);
+  EXPECT_FALSE(flagged);
   EXPECT_TRUE(finite);
   EXPECT_EQ(loop.plant().invalid_command_count(), 0);
   EXPECT_LT(loop.plant().state().v_W.norm(), 0.01);

@@ -268,21 +268,23 @@ TEST(FaultyImu, PutsNanInEachFieldInTurn) {
   FaultSpec spec;
   spec.nan_imu_at_s = {0.010, 0.020, 0.030};
   FaultyImu imu(ImuParams{}, spec, 1);
-  const PlantState truth;
-  std::vector<core::InertialState> broken;
+  const World world;
+  const QuadrotorPlant plant(QuadrotorParams{}, world);
+  std::vector<core::ImuSample> broken;
   int samples = 0;
   for (int k = 0; k < 100; ++k) {
-    if (auto s = imu.Poll(0.001 * k, truth)) {
+    if (auto s = imu.Poll(0.001 * k, plant)) {
       ++samples;
-      if (!s->v_i.allFinite() || !s->q_i_D.coeffs().allFinite() || !s->omega_D.allFinite()) {
+      if (!s->specific_force_D.allFinite() || !s->q_N_D.coeffs().allFinite() ||
+          !s->omega_D.allFinite()) {
         broken.push_back(*s);
       }
     }
   }
   EXPECT_EQ(samples, 100);
   ASSERT_EQ(broken.size(), 3u);
-  EXPECT_FALSE(broken[0].v_i.allFinite());
-  EXPECT_FALSE(broken[1].q_i_D.coeffs().allFinite());
+  EXPECT_FALSE(broken[0].specific_force_D.allFinite());
+  EXPECT_FALSE(broken[1].q_N_D.coeffs().allFinite());
   EXPECT_FALSE(broken[2].omega_D.allFinite());
   EXPECT_EQ(imu.nan_samples(), 3);
 }

@@ -152,7 +152,8 @@ TEST(SingleFrameDrops, TenPercentLostStillLands) {
 }
 
 TEST(WrongDetections, AreRejectedByTheInnovationGateAndTheMissionLands) {
-  // 1 m / 20 deg off: well beyond the 0.25 m gate, so each must be rejected.
+  // 1 m / 20 deg off: far beyond the innovation gate (NIS 25: about 0.1 m at these ranges), so
+  // each must be rejected.
   FaultSpec faults;
   faults.outlier_probability = 0.05;
   faults.outliers_at_s = {12.0, 18.0, 25.0};
@@ -161,19 +162,25 @@ TEST(WrongDetections, AreRejectedByTheInnovationGateAndTheMissionLands) {
   ASSERT_GT(r.faults_injected.outliers, 30);
   EXPECT_GE(r.poses_rejected, r.faults_injected.outliers);
   EXPECT_LE(r.poses_rejected, 2 * r.faults_injected.outliers);  // one per frame seen
-  // The estimate never followed one: the target's estimate stays within 5 cm of the truth.
-  double worst_m = 0.0;
-  for (const TrajectoryRow& row : r.rows) {
-    if (row.p_T_D_est && (row.phase == MissionPhase::kApproaching ||
-                          row.phase == MissionPhase::kLanding)) {
-      worst_m = std::max(worst_m, (*row.p_T_D_est - row.p_T_D_true).norm());
+  // The estimate never followed one: the target's worst estimate error is the fault-free
+  // flight's (a few cm: the flight controller's tilt error times the range), within 1 cm.
+  const auto worst_target_error = [](const MissionResult& m) {
+    double worst_m = 0.0;
+    for (const TrajectoryRow& row : m.rows) {
+      if (row.p_T_D_est && (row.phase == MissionPhase::kApproaching ||
+                            row.phase == MissionPhase::kLanding)) {
+        worst_m = std::max(worst_m, (*row.p_T_D_est - row.p_T_D_true).norm());
+      }
     }
-  }
-  EXPECT_LT(worst_m, 0.05);
+    return worst_m;
+  };
+  const double baseline_m = worst_target_error(Baseline());
+  EXPECT_LT(worst_target_error(r), baseline_m + 0.01);
 
-  // Without the gate the same outliers are flown on: the estimate jumps by about a metre.
+  // Without the gate the same outliers are fused: each pulls the estimate by decimetres (the
+  // filter weighs a 1 m jump against its own few-cm uncertainty, so not by the whole metre).
   MissionScenario ungated = Setting1(faults);
-  ungated.autopilot.navigation.max_innovation_m = 0.0;
+  ungated.autopilot.navigation.innovation_gate_nis = 0.0;
   ungated.max_time_s = 30.0;
   const MissionResult u = MissionSimulation(ungated).Run();
   double ungated_worst_m = 0.0;
@@ -182,17 +189,17 @@ TEST(WrongDetections, AreRejectedByTheInnovationGateAndTheMissionLands) {
       ungated_worst_m = std::max(ungated_worst_m, (*row.p_T_D_est - row.p_T_D_true).norm());
     }
   }
-  EXPECT_GT(ungated_worst_m, 0.5);
+  EXPECT_GT(ungated_worst_m, baseline_m + 0.1);
 }
 
 TEST(WrongDetections, AtTheGatesSizeTheMissionStillLands) {
-  // Outliers exactly the gate's size (max_innovation_m, 0.25 m) and 20 deg off: with the
-  // rotation and the dead reckoning, some land just inside the gate and are fused for a frame,
-  // the others are rejected (docs/faults.md); either way the mission lands.
+  // Outliers about the gate's size: NIS 25 with the pose's noise (a 5 mm floor plus 1 % of the
+  // range for the flight controller's tilt) and the filter's own uncertainty is 5 sigma, about
+  // 0.1 m at 1-2 m of range; 20 deg off in rotation too. Some land inside the gate and are fused
+  // for a frame, the others are rejected (docs/faults.md); either way the mission lands.
   FaultSpec faults;
   faults.outlier_probability = 0.02;
-  faults.outlier_offset_m = Setting1().autopilot.navigation.max_innovation_m;
-  ASSERT_EQ(faults.outlier_offset_m, 0.25);
+  faults.outlier_offset_m = 0.1;
   const MissionResult r = FlyAndExpectASafeLanding(faults);
   ASSERT_GT(r.faults_injected.outliers, 20);
   EXPECT_GT(r.poses_rejected, 0);

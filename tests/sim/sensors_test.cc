@@ -1,10 +1,13 @@
-// The IMU-like sensor and the ideal relative-pose sensor.
+// The IMU (a BMI088 and the flight controller's attitude estimate) and the ideal relative-pose
+// sensor.
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "cbfnav/sim/sensors/ideal_pose_sensor.h"
+#include "cbfnav/core/navigation/relative_navigator.h"
 #include "cbfnav/sim/sensors/imu_sensor.h"
 
 namespace cbfnav::sim {
@@ -100,47 +103,131 @@ TEST(IdealPoseSensor, SeesOnlyWithinItsCone) {
   EXPECT_FALSE(m->target.valid);
 }
 
-TEST(ImuSensor, AddsItsBiasAndNoise) {
+// A drone standing on the base at `yaw_rad`, settled on its feet (motors off).
+class RestingPlant {
+ public:
+  explicit RestingPlant(double yaw_rad) : plant_(QuadrotorParams{}, world_) {
+    plant_.Reset(plant_.RestingState(0.0, 0.0, 0.0, yaw_rad));
+    for (int k = 0; k < 2000; ++k) Step();
+  }
+  void Step() { plant_.Step(Eigen::Vector4d::Zero(), Eigen::Vector3d::Zero()); }
+  const QuadrotorPlant& plant() const { return plant_; }
+
+ private:
+  World world_;
+  QuadrotorPlant plant_;
+};
+
+// Only the white noise: no biases, scale errors, misalignments or heading offset.
+ImuParams NoiseOnly() {
   ImuParams p;
+  p.accel.turn_on_bias_sigma = p.accel.bias_random_walk = 0.0;
+  p.accel.scale_error_sigma = p.accel.misalignment_sigma_rad = 0.0;
+  p.gyro.turn_on_bias_sigma = p.gyro.bias_random_walk = 0.0;
+  p.gyro.scale_error_sigma = p.gyro.misalignment_sigma_rad = 0.0;
+  p.attitude.heading_offset_rad = p.attitude.heading_random_walk = 0.0;
+  return p;
+}
+
+TEST(ImuSensor, MeasuresSpecificForceAndRateWithTheDataSheetsNoiseDensity) {
+  // GIVEN the drone at rest: its accelerometer reads 1 g up (z-down: -9.81 along Z_D), its gyro 0
+  RestingPlant rest(0.3);
+  ASSERT_NEAR((rest.plant().specific_force_D() - Eigen::Vector3d(0, 0, -9.81)).norm(), 0.0, 1e-3);
+  ImuSensor imu(NoiseOnly());
+  Eigen::Vector3d sum_f = Eigen::Vector3d::Zero(), sum_f2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum_w2 = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int k = 0; k < 10000; ++k) {
+    const auto m = imu.Poll(k * 0.001, rest.plant());
+    ASSERT_TRUE(m);
+    const Eigen::Vector3d df = m->specific_force_D - rest.plant().specific_force_D();
+    sum_f += df;
+    sum_f2 += df.cwiseAbs2();
+    sum_w2 += m->omega_D.cwiseAbs2();
+    ++n;
+  }
+  // THEN the noise per sample is the density times sqrt(rate): 175 ug/sqrt(Hz) -> 0.054 m/s^2,
+  // 0.014 dps/sqrt(Hz) -> 0.0077 rad/s at 1 kHz (within 3 %: 10,000 samples)
+  const ImuParams& p = imu.params();
+  const double sigma_f = p.accel.noise_density * std::sqrt(1000.0);
+  const double sigma_w = p.gyro.noise_density * std::sqrt(1000.0);
+  EXPECT_NEAR(sigma_f, 0.054, 0.001);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(std::sqrt(sum_f2[i] / n), sigma_f, 0.03 * sigma_f) << i;
+    EXPECT_NEAR(std::sqrt(sum_w2[i] / n), sigma_w, 0.03 * sigma_w) << i;
+    EXPECT_LT(std::abs(sum_f[i] / n), 4.0 * sigma_f / std::sqrt(n)) << i;  // no bias
+  }
+}
+
+TEST(ImuSensor, DrawsTheTurnOnBiasPerRunFromItsSeed) {
+  ImuParams p;
+  std::vector<double> biases;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    p.seed = seed;
+    const ImuSensor imu(p);
+    biases.push_back(imu.accel_bias_D().x());
+    if (seed == 1) EXPECT_EQ(ImuSensor(p).accel_bias_D(), imu.accel_bias_D());  // reproducible
+  }
+  double sum2 = 0.0;
+  for (double b : biases) sum2 += b * b;
+  EXPECT_NEAR(std::sqrt(sum2 / biases.size()), p.accel.turn_on_bias_sigma,
+              0.1 * p.accel.turn_on_bias_sigma);
+  EXPECT_NE(biases[0], biases[1]);
+}
+
+TEST(ImuSensor, TheFlightControllerLevelsItsAttitudeToItsAccelerometer) {
+  // GIVEN the BMI088's errors (its bias and misalignment tilt the gravity it measures), at rest
+  RestingPlant rest(0.0);
+  ImuParams p;
+  p.attitude.heading_random_walk = 0.0;
+  ImuSensor imu(p);
+  core::ImuSample m;
+  Eigen::Vector3d f_N = Eigen::Vector3d::Zero();  // over the last second (the noise averaged)
+  for (int k = 0; k < 20000; ++k) {
+    m = *imu.Poll(k * 0.001, rest.plant());
+    if (k >= 19000) f_N += m.q_N_D * m.specific_force_D / 1000.0;
+  }
+  // THEN its attitude puts the measured specific force straight up, so the drone at rest does
+  // not seem to accelerate horizontally (a flight controller's estimator does the same) ...
+  EXPECT_LT(f_N.head<2>().norm(), 0.01);
+  // ... which tilts it from the truth: by under 2 degrees for 0.03 m/s^2 of bias and 0.5 %
+  // misalignment, and by more than the white noise alone would
+  const Eigen::Quaterniond q_N_D_true(Eigen::Quaterniond(imu.R_N_W()) *
+                                      rest.plant().state().q_W_D);
+  const double tilt = Eigen::AngleAxisd(q_N_D_true.conjugate() * m.q_N_D).angle();
+  EXPECT_GT(tilt, 1e-3);
+  EXPECT_LT(tilt, 0.035);
+  // and its heading is its own: 20 degrees from the base's (the default heading offset)
+  EXPECT_NEAR(core::HeadingOf(m.q_N_D.toRotationMatrix()), p.attitude.heading_offset_rad, 0.02);
+}
+
+TEST(ImuSensor, TheIdealVelocityModelAddsTheVelocityInN) {
+  ImuParams p = NoiseOnly();
+  p.model = ImuModel::kIdealVelocity;
   p.rate_hz = 250.0;
   p.velocity_bias_mps = {0.02, -0.01, 0.0};
-  p.attitude_noise_rad = 0.0;
-  p.attitude_bias_rad = {0.1, 0.0, 0.0};
   ImuSensor imu(p);
-  PlantState truth = DroneAt({0, 0, -1}, 0.4);
-  truth.v_W = {1.0, 0.0, 0.0};
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Vector3d sum2 = Eigen::Vector3d::Zero();
+  RestingPlant rest(0.4);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
   int n = 0;
   for (int k = 0; k < 20000; ++k) {  // 20 s at 1 kHz: 5000 samples at 250 Hz
-    const auto m = imu.Poll(k * 0.001, truth);
+    const auto m = imu.Poll(k * 0.001, rest.plant());
     if (!m) continue;
-    ++n;
-    const Eigen::Vector3d dv = m->v_i - truth.v_W;
+    ASSERT_TRUE(m->v_N.has_value());
+    const Eigen::Vector3d dv = *m->v_N - rest.plant().state().v_W;  // at rest, in any axes
     sum += dv;
     sum2 += dv.cwiseAbs2();
-    // Attitude bias is a body-frame rotation: R_meas = R_true Rx(0.1).
-    ASSERT_TRUE(m->q_i_D.isApprox(truth.q_W_D * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()),
-                                  1e-12));
+    ++n;
   }
   EXPECT_EQ(n, 5000);
   const Eigen::Vector3d mean = sum / n;
   // Mean within 4 standard errors (0.01 / sqrt(5000) = 1.4e-4) of the bias; spread 0.01.
-  EXPECT_TRUE((mean - p.velocity_bias_mps).cwiseAbs().maxCoeff() < 6e-4);
+  EXPECT_LT((mean - p.velocity_bias_mps).cwiseAbs().maxCoeff(), 6e-4);
   const Eigen::Vector3d sigma = (sum2 / n - mean.cwiseAbs2()).cwiseSqrt();
   EXPECT_NEAR(sigma.x(), 0.01, 0.0005);
   EXPECT_NEAR(sigma.z(), 0.01, 0.0005);
-}
-
-TEST(ImuSensor, IsSeeded) {
-  ImuSensor a;
-  ImuSensor b;
-  const PlantState truth;
-  const auto ma = a.Poll(0.0, truth);
-  const auto mb = b.Poll(0.0, truth);
-  ASSERT_TRUE(ma && mb);
-  EXPECT_EQ(ma->v_i, mb->v_i);
-  EXPECT_NE(ma->v_i, truth.v_W);
+  // The MEMS model has no velocity to give
+  EXPECT_FALSE(ImuSensor().Poll(0.0, rest.plant())->v_N.has_value());
 }
 
 }  // namespace

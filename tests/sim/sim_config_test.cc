@@ -33,7 +33,10 @@ TEST(SimConfig, TheShippedX500FileSpellsOutTheDefaults) {
   EXPECT_NEAR(c.world.target_yaw_rad, -std::numbers::pi / 2, 1e-15);
   EXPECT_EQ(c.wind.mean_speed_mps, 5.0);
   EXPECT_TRUE(c.wind.turbulence);
-  EXPECT_NEAR(c.imu.attitude_noise_rad, d.imu.attitude_noise_rad, 1e-6);
+  EXPECT_NEAR(c.imu.accel.noise_density, d.imu.accel.noise_density, 1e-9);
+  EXPECT_NEAR(c.imu.gyro.noise_density, d.imu.gyro.noise_density, 1e-6);
+  EXPECT_NEAR(c.imu.attitude.heading_offset_rad, d.imu.attitude.heading_offset_rad, 1e-3);
+  EXPECT_EQ(c.imu.model, ImuModel::kMems);
   EXPECT_NEAR(c.pose_sensor.rotation_noise_rad, d.pose_sensor.rotation_noise_rad, 1e-6);
   EXPECT_EQ(c.pose_sensor.rate_hz, 30.0);
 }

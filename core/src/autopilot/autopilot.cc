@@ -32,6 +32,7 @@ std::string AutopilotParams::Validate() const {
       .InRange("position_rate_hz", position_rate_hz, 1.0, 1e4)
       .InRange("body_frame_time_constant_s", body_frame_time_constant_s, 0.0, 60.0)
       .Positive("max_yaw_rate_radps", max_yaw_rate_radps)
+      .InRange("ground_alignment_s", ground_alignment_s, 0.0, 600.0)
       .message();
 }
 
@@ -57,6 +58,7 @@ void Autopilot::Reset() {
   mission_command_ = MissionCommand{};
   next_position_s_ = 0.0;
   started_ = false;
+  first_imu_s_.reset();
   has_last_rotor_speed_ = false;
 }
 
@@ -112,8 +114,20 @@ void Autopilot::PositionStep(double t_s) {
   started_ = true;
 }
 
+void Autopilot::OnImu(const ImuSample& imu) {
+  if (!first_imu_s_.has_value() && std::isfinite(imu.stamp_s)) first_imu_s_ = imu.stamp_s;
+  const bool aligning =
+      first_imu_s_.has_value() && imu.stamp_s < *first_imu_s_ + params_.ground_alignment_s;
+  navigator_.AddImu(imu, aligning);
+}
+
 const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
   output_.position_step = false;
+  // On the ground, aligning: motors off, no loop runs.
+  if (!first_imu_s_.has_value() || t_s < *first_imu_s_ + params_.ground_alignment_s) {
+    output_.rotor_speed_radps.setZero();
+    return output_;
+  }
   if (!started_ || t_s + 1e-9 >= next_position_s_) {
     const bool first = !started_;
     PositionStep(t_s);

@@ -1,1 +1,1 @@
-target_sources(cbfnav_core PRIVATE relative_navigator.cc)
+target_sources(cbfnav_core PRIVATE inertial_filter.cc relative_navigator.cc)

@@ -1,12 +1,27 @@
 #include "cbfnav/core/navigation/relative_navigator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 #include "cbfnav/core/common/param_check.h"
 
 namespace cbfnav::core {
+namespace {
+
+int IndexOf(RobotFrame frame) { return frame == RobotFrame::kBase ? 0 : 1; }
+
+bool IsFinite(const ImuSample& s) {
+  return std::isfinite(s.stamp_s) && s.specific_force_D.allFinite() && s.omega_D.allFinite() &&
+         s.q_N_D.coeffs().allFinite() && s.q_N_D.norm() > 0.5 &&
+         (!s.v_N.has_value() || (s.v_N->allFinite() && std::isfinite(s.v_N_sigma_mps)));
+}
+
+}  // namespace
+
 double WrapAngle(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
 
 double HeadingOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
@@ -16,55 +31,63 @@ Eigen::Matrix3d YawRotation(double yaw_rad) {
 }
 
 std::string RelativeNavigatorParams::Validate() const {
+  if (std::string why = filter.Validate(); !why.empty()) return "filter." + why;
   return ParamCheck()
-      .NonNegative("heading_time_constant_s", heading_time_constant_s)
-      .NonNegative("max_innovation_m", max_innovation_m)
+      .InRange("innovation_gate_nis", innovation_gate_nis, 0.0, 1e6)
+      .InRange("attitude_sigma_rad", attitude_sigma_rad, 0.0, 0.5)
+      .InRange("min_position_sigma_m", min_position_sigma_m, 1e-5, 1.0)
+      .InRange("min_heading_sigma_rad", min_heading_sigma_rad, 1e-5, 1.0)
       .message();
 }
 
-RelativeNavigator::RelativeNavigator(const RelativeNavigatorParams& params) : params_(params) {
+RelativeNavigator::RelativeNavigator(const RelativeNavigatorParams& params)
+    : params_(params), filter_(params.filter) {
   if (std::string why = params_.Validate(); !why.empty()) {
     throw std::invalid_argument("navigation: " + why);
   }
 }
 
 void RelativeNavigator::Reset() {
+  filter_.Reset();
   newest_ = -1;
   size_ = 0;
-  latest_imu_ = InertialState{};
-  base_ = FrameTrack{};
-  target_ = FrameTrack{};
+  latest_imu_ = ImuSample{};
+  tracks_ = {};
   rejected_ = 0;
   invalid_ = 0;
   out_of_order_ = 0;
   rejected_imu_ = 0;
 }
 
-bool RelativeNavigator::AddImu(const InertialState& imu_N) {
-  // A broken sample must not poison the dead reckoning or the attitude loop: the last good one
-  // stands.
-  if (!imu_N.v_i.allFinite() || !imu_N.q_i_D.coeffs().allFinite() || !imu_N.omega_D.allFinite() ||
-      !std::isfinite(imu_N.stamp_s) || imu_N.q_i_D.norm() < 0.5) {
+bool RelativeNavigator::AddImu(const ImuSample& imu, bool at_rest) {
+  // A broken sample must not poison the filter or the attitude loop: the last good one stands.
+  if (!IsFinite(imu)) {
     ++rejected_imu_;
     return false;
   }
   ImuRecord record;
-  record.stamp_s = imu_N.stamp_s;
-  record.q_N_D = imu_N.q_i_D.normalized();
+  record.stamp_s = imu.stamp_s;
+  record.q_N_D = imu.q_N_D.normalized();
   if (size_ > 0) {
     const ImuRecord& last = history_[newest_];
-    const double dt = imu_N.stamp_s - last.stamp_s;
+    const double dt = imu.stamp_s - last.stamp_s;
     if (dt < 0.0) {
       ++rejected_imu_;
       return false;
     }
-    // Trapezoidal integration of the velocity: the dead-reckoned position in N.
-    record.s_N = last.s_N + 0.5 * dt * (latest_imu_.v_i + imu_N.v_i);
+    const Eigen::Vector3d v0 = filter_.v_N();
+    filter_.Predict(imu.specific_force_D, record.q_N_D.toRotationMatrix(), dt);
+    // The dead-reckoned path, which relates a late pose to now (trapezoid, as the filter).
+    record.s_N = last.s_N + 0.5 * dt * (v0 + filter_.v_N());
   }
+  if (imu.v_N.has_value()) filter_.UpdateVelocity(*imu.v_N, std::max(imu.v_N_sigma_mps, 1e-4));
+  // Standing still, the feet's micro-motion stays well below a millimetre per second.
+  if (at_rest) filter_.UpdateVelocity(Eigen::Vector3d::Zero(), 1e-3);
   newest_ = (newest_ + 1) % kHistory;
   history_[newest_] = record;
   if (size_ < kHistory) ++size_;
-  latest_imu_ = imu_N;
+  latest_imu_ = imu;
+  latest_imu_.q_N_D = record.q_N_D;
   return true;
 }
 
@@ -77,11 +100,11 @@ const RelativeNavigator::ImuRecord& RelativeNavigator::RecordAt(double stamp_s) 
   return history_[(newest_ - size_ + 1 + kHistory) % kHistory];  // older than the history
 }
 
-Eigen::Matrix3d RelativeNavigator::R_F_N(const FrameTrack& track) const {
-  return YawRotation(track.heading_rad);
+Eigen::Matrix3d RelativeNavigator::R_F_N(int f) const {
+  return tracks_[f].seen ? YawRotation(filter_.heading_rad(f)) : Eigen::Matrix3d::Identity();
 }
 
-RelativeNavigator::Fusion RelativeNavigator::Update(FrameTrack* track, const FramePose& pose,
+RelativeNavigator::Fusion RelativeNavigator::Update(int f, const FramePose& pose,
                                                     double stamp_s) {
   if (!pose.valid) return Fusion::kNothing;
   if (!pose.p_D_F.allFinite() || !pose.q_D_F.coeffs().allFinite() || pose.q_D_F.norm() < 0.5 ||
@@ -89,60 +112,60 @@ RelativeNavigator::Fusion RelativeNavigator::Update(FrameTrack* track, const Fra
     return Fusion::kInvalid;
   }
   if (size_ == 0) return Fusion::kNothing;  // no IMU yet to place it with
-  // Stamp order: a pose older than the newest fused one adds nothing (the position restarts from
-  // the newest measurement, the heading low-pass weighs by stamp time elapsed), and fusing it
-  // would move the estimate back in time. One older than the IMU history cannot be placed.
+  // Stamp order: a pose older than the newest fused one would move the estimate back in time.
+  // One older than the IMU history cannot be placed.
+  FrameTrack& track = tracks_[f];
   const double oldest_imu_s = history_[(newest_ - size_ + 1 + kHistory) % kHistory].stamp_s;
-  if ((track->seen && stamp_s <= track->stamp_s) || (size_ == kHistory && stamp_s < oldest_imu_s)) {
+  if ((track.seen && stamp_s <= track.stamp_s) || (size_ == kHistory && stamp_s < oldest_imu_s)) {
     return Fusion::kOutOfOrder;
   }
-  const ImuRecord& imu = RecordAt(stamp_s);
-  const Eigen::Matrix3d R_N_D = imu.q_N_D.toRotationMatrix();
-  const Eigen::Matrix3d R_F_D_marker = pose.q_D_F.normalized().conjugate().toRotationMatrix();
-  const double measured_heading = HeadingOf(R_F_D_marker * R_N_D.transpose());
-  // The drone's position in F uses the marker's translation (accurate) but not its rotation: a
-  // small marker's tilt is ambiguous at range (IPPE's two-fold solution), and a few degrees of
-  // tilt times the range would move p_F^D by decimetres. Roll and pitch come from the IMU, the
-  // heading from the filtered marker headings.
-  const auto position_in_F = [&](double heading_rad) -> Eigen::Vector3d {
-    return -(YawRotation(heading_rad) * R_N_D) * pose.p_D_F;
-  };
+  // The measurement in N at its exposure time, then moved to now along the dead-reckoned path:
+  // y_F = p_N^D - p_N^F = -R_N^D p_D^F.
+  const ImuRecord& then = RecordAt(stamp_s);
+  const ImuRecord& now = history_[newest_];
+  const Eigen::Matrix3d R_N_D = then.q_N_D.toRotationMatrix();
+  const Eigen::Vector3d y_N = -R_N_D * pose.p_D_F + (now.s_N - then.s_N);
+  const Eigen::Matrix3d R_F_D = pose.q_D_F.normalized().conjugate().toRotationMatrix();
+  const double psi = HeadingOf(R_F_D * R_N_D.transpose());  // of R_F^N
+  // Its noise: the pose's own, rotated into N, with floors, plus what the flight controller's
+  // tilt error makes of the range, plus the velocity's uncertainty over the latency.
+  const double range = pose.p_D_F.norm();
+  const double latency = std::max(0.0, now.stamp_s - stamp_s);
+  const Eigen::Matrix3d covariance_D = pose.covariance.allFinite()
+                                           ? Eigen::Matrix3d(pose.covariance.topLeftCorner<3, 3>())
+                                           : Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d R_y = R_N_D * covariance_D * R_N_D.transpose() +
+                        filter_.velocity_covariance() * (latency * latency);
+  const double floor_m = params_.min_position_sigma_m;
+  const double tilt_m = range * params_.attitude_sigma_rad;
+  R_y.diagonal().array() += floor_m * floor_m + tilt_m * tilt_m;
+  const double var_psi = std::max(pose.covariance.allFinite() ? pose.covariance(5, 5) : 0.0,
+                                  params_.min_heading_sigma_rad * params_.min_heading_sigma_rad);
 
-  double heading = measured_heading;
-  if (track->seen) {
-    const double dt = std::max(0.0, stamp_s - track->stamp_s);
-    const double tau = params_.heading_time_constant_s;
-    const double gain = tau > 0.0 ? dt / (tau + dt) : 1.0;
-    heading = WrapAngle(track->heading_rad + gain * WrapAngle(measured_heading - track->heading_rad));
-  }
-  const Eigen::Vector3d p_F_D = position_in_F(heading);
-
-  if (track->seen && params_.max_innovation_m > 0.0) {
-    const Eigen::Vector3d predicted =
-        track->p_F_D_at_stamp + R_F_N(*track) * (imu.s_N - track->s_N_at_stamp);
-    if ((p_F_D - predicted).norm() > params_.max_innovation_m &&
-        ++track->consecutive_rejections < kReinitializeAfter) {
-      return Fusion::kOutlier;
+  if (!track.seen) {
+    filter_.StartFrame(f, y_N, psi, R_y, var_psi);
+  } else {
+    const bool gated = params_.innovation_gate_nis > 0.0 &&
+                       filter_.InnovationNis(f, y_N, psi, R_y, var_psi) >
+                           params_.innovation_gate_nis;
+    if (gated && ++track.consecutive_rejections < kReinitializeAfter) return Fusion::kOutlier;
+    // Several disagreeing poses in a row: the track, not the markers, was wrong. Start over.
+    if (gated) {
+      filter_.StartFrame(f, y_N, psi, R_y, var_psi);
+    } else {
+      filter_.UpdateFrame(f, y_N, psi, R_y, var_psi);
     }
   }
-  // Several disagreeing poses in a row: the track, not the markers, was wrong. Start over.
-  if (track->consecutive_rejections >= kReinitializeAfter) heading = measured_heading;
-  track->consecutive_rejections = 0;
-  track->heading_rad = heading;
-  track->p_F_D_at_stamp = position_in_F(heading);
-  track->seen = true;
-  track->stamp_s = stamp_s;
-  track->s_N_at_stamp = imu.s_N;
-  // A broken covariance is an unknown one (zero), not a reason to lose the pose.
-  track->covariance = pose.covariance.allFinite() ? pose.covariance
-                                                  : Eigen::Matrix<double, 6, 6>::Zero();
+  track.consecutive_rejections = 0;
+  track.seen = true;
+  track.stamp_s = stamp_s;
   return Fusion::kFused;
 }
 
 bool RelativeNavigator::AddPose(const RelativePoseMeasurement& m) {
   bool accepted = true;
-  for (auto [track, pose] : {std::pair{&base_, &m.base}, std::pair{&target_, &m.target}}) {
-    switch (Update(track, *pose, m.stamp_s)) {
+  for (auto [f, pose] : {std::pair{0, &m.base}, std::pair{1, &m.target}}) {
+    switch (Update(f, *pose, m.stamp_s)) {
       case Fusion::kFused:
       case Fusion::kNothing:
         continue;
@@ -161,34 +184,40 @@ bool RelativeNavigator::AddPose(const RelativePoseMeasurement& m) {
   return accepted;
 }
 
-const RelativeNavigator::FrameTrack& RelativeNavigator::Track(RobotFrame frame) const {
-  return frame == RobotFrame::kBase ? base_ : target_;
-}
-
 std::optional<StampedFramePose> RelativeNavigator::Frame(RobotFrame frame) const {
-  const FrameTrack& track = Track(frame);
-  if (!track.seen || size_ == 0) return std::nullopt;
-  const ImuRecord& now = history_[newest_];
-  const Eigen::Matrix3d R_F_N = this->R_F_N(track);
-  const Eigen::Vector3d p_F_D = track.p_F_D_at_stamp + R_F_N * (now.s_N - track.s_N_at_stamp);
-  const Eigen::Matrix3d R_D_F = (R_F_N * now.q_N_D.toRotationMatrix()).transpose();
-
+  const int f = IndexOf(frame);
+  if (!tracks_[f].seen || size_ == 0) return std::nullopt;
+  const Eigen::Matrix3d R_D_N = history_[newest_].q_N_D.toRotationMatrix().transpose();
+  const Eigen::Matrix3d R_D_F = R_D_N * R_F_N(f).transpose();
   StampedFramePose out;
-  out.stamp_s = track.stamp_s;
+  out.stamp_s = tracks_[f].stamp_s;
   out.pose.valid = true;
   out.pose.q_D_F = Eigen::Quaterniond(R_D_F);
-  out.pose.p_D_F = -R_D_F * p_F_D;
-  out.pose.covariance = track.covariance;
+  out.pose.p_D_F = -R_D_N * filter_.y_N(f);
+  const Eigen::Matrix3d P_y = filter_.position_covariance(f);
+  out.pose.covariance.setZero();
+  out.pose.covariance.topLeftCorner<3, 3>() = R_D_N * P_y * R_D_N.transpose();
+  const double var_tilt = params_.attitude_sigma_rad * params_.attitude_sigma_rad;
+  out.pose.covariance.bottomRightCorner<3, 3>().diagonal() << var_tilt, var_tilt,
+      filter_.heading_variance(f);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(P_y, Eigen::EigenvaluesOnly);
+  out.position_sigma_m = std::sqrt(std::max(eigen.eigenvalues().maxCoeff(), 0.0));
   return out;
 }
 
 InertialState RelativeNavigator::StateIn(RobotFrame frame) const {
-  return ExpressIn(latest_imu_, Eigen::Quaterniond(R_F_N(Track(frame))));
+  const Eigen::Matrix3d R_F_N = this->R_F_N(IndexOf(frame));
+  InertialState s;
+  s.stamp_s = latest_imu_.stamp_s;
+  s.v_i = R_F_N * filter_.v_N();
+  s.q_i_D = Eigen::Quaterniond(R_F_N * latest_imu_.q_N_D.toRotationMatrix()).normalized();
+  s.omega_D = latest_imu_.omega_D;
+  return s;
 }
 
 std::optional<double> RelativeNavigator::HeadingOffset(RobotFrame frame) const {
-  const FrameTrack& track = Track(frame);
-  return track.seen ? std::optional<double>(track.heading_rad) : std::nullopt;
+  const int f = IndexOf(frame);
+  return tracks_[f].seen ? std::optional<double>(filter_.heading_rad(f)) : std::nullopt;
 }
 
 }  // namespace cbfnav::core

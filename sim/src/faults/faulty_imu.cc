@@ -25,16 +25,16 @@ void FaultyImu::Reset() {
   nan_samples_ = 0;
 }
 
-std::optional<core::InertialState> FaultyImu::Poll(double t_s, const PlantState& truth) {
-  std::optional<core::InertialState> sample = imu_.Poll(t_s, truth);
+std::optional<core::ImuSample> FaultyImu::Poll(double t_s, const QuadrotorPlant& plant) {
+  std::optional<core::ImuSample> sample = imu_.Poll(t_s, plant);
   if (!sample) return sample;
   const double u = uniform_(rng_);
   const bool scheduled = TakeScheduled(spec_.nan_imu_at_s, &next_nan_, sample->stamp_s);
   if (!scheduled && u >= spec_.nan_imu_probability) return sample;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   switch (nan_samples_++ % 3) {
-    case 0: sample->v_i.x() = kNaN; break;
-    case 1: sample->q_i_D.w() = kNaN; break;
+    case 0: sample->specific_force_D.x() = kNaN; break;
+    case 1: sample->q_N_D.w() = kNaN; break;
     default: sample->omega_D.z() = kNaN; break;
   }
   return sample;

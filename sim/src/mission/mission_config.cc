@@ -88,13 +88,26 @@ void ReadAutopilot(YamlFields f, core::AutopilotParams* p) {
   double yaw_rate_deg_s = p->max_yaw_rate_radps / kRadPerDeg;
   f.Number("max_yaw_rate_deg_s", &yaw_rate_deg_s);
   p->max_yaw_rate_radps = yaw_rate_deg_s * kRadPerDeg;
+  f.Number("ground_alignment_s", &p->ground_alignment_s);
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }
 
 void ReadNavigation(YamlFields f, core::RelativeNavigatorParams* p) {
-  f.Number("heading_time_constant_s", &p->heading_time_constant_s);
-  f.Number("max_innovation_m", &p->max_innovation_m);
+  f.Number("innovation_gate_nis", &p->innovation_gate_nis);
+  f.Degrees("attitude_sigma_deg", &p->attitude_sigma_rad, 0.0, 30.0);
+  f.Number("min_position_sigma_m", &p->min_position_sigma_m);
+  f.Degrees("min_heading_sigma_deg", &p->min_heading_sigma_rad, 0.0, 60.0);
+  YamlFields filter = f.Map("filter");
+  core::InertialFilterParams& k = p->filter;
+  filter.Number("accel_noise_density_mps2_per_sqrt_hz", &k.accel_noise_density);
+  filter.Number("accel_bias_random_walk_mps2_per_sqrt_s", &k.accel_bias_random_walk);
+  double heading_rw_deg = k.heading_random_walk / kRadPerDeg;
+  filter.Number("heading_random_walk_deg_per_sqrt_s", &heading_rw_deg);
+  k.heading_random_walk = heading_rw_deg * kRadPerDeg;
+  filter.Number("initial_velocity_sigma_mps", &k.initial_velocity_sigma_mps);
+  filter.Number("initial_accel_bias_sigma_mps2", &k.initial_accel_bias_sigma);
+  filter.RejectUnknownKeys();
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }

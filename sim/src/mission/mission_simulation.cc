@@ -223,7 +223,7 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
     const double t = plant.time_s();
     const PlantState& truth = plant.state();
     if (filter.primary != nullptr) filter.primary->set_time(t);
-    if (const auto sample = imu.Poll(t, truth)) autopilot.OnImu(*sample);
+    if (const auto sample = imu.Poll(t, plant)) autopilot.OnImu(*sample);
     if (const auto measurement = pose_source->Poll(t, truth)) autopilot.OnPose(*measurement);
     const core::AutopilotOutput& out = autopilot.Step(t, dt);
     const core::MissionCommand& command = autopilot.mission_command();

@@ -58,6 +58,8 @@ void QuadrotorPlant::Reset(const PlantState& state, double t_s) {
   t_s_ = t_s;
   contact_.Reset(state_.p_W_D, state_.q_W_D.toRotationMatrix());
   invalid_commands_ = 0;
+  // At rest, as it is reset (a state given in flight reads as a 1 g hover for its first step).
+  specific_force_D_ = state_.q_W_D.conjugate() * core::GravityVector();
 }
 
 void QuadrotorPlant::SetExternalWrench(const Eigen::Vector3d& force_W,
@@ -149,9 +151,15 @@ void QuadrotorPlant::Step(const Eigen::Vector4d& rotor_speed_cmd_radps,
   if (params_.flush_denormals) x = (x.array().abs() < kFlushBelow).select(0.0, x);
 
   const Eigen::Vector3d v_before = state_.v_W;
+  const Eigen::Quaterniond q_before = state_.q_W_D;
   state_.p_W_D = x.segment<3>(kP);
   state_.v_W = x.segment<3>(kV);
   state_.q_W_D = Eigen::Quaterniond(x[kQ], x[kQ + 1], x[kQ + 2], x[kQ + 3]).normalized();
+  // What an accelerometer averaging over the step reads: the mean acceleration less gravity
+  // (z-down: g = +9.81 z), in the body axes of mid-step.
+  const Eigen::Vector3d specific_force_W =
+      (state_.v_W - v_before) / h + core::GravityVector();
+  specific_force_D_ = q_before.slerp(0.5, state_.q_W_D).conjugate() * specific_force_W;
   state_.omega_D = x.segment<3>(kW);
   state_.rotor_speed_radps = x.segment<4>(kRotor).cwiseMax(0.0);
   t_s_ += h;

@@ -1,6 +1,7 @@
 #include "cbfnav/sim/sim_config.h"
 
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -71,14 +72,41 @@ void ReadWind(YamlFields f, WindParams* p) {
   f.Check(p->Validate());
 }
 
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+void ReadAxes(YamlFields f, const char* unit, InertialAxesErrors* e, bool degrees) {
+  // The gyroscope's keys are in degrees (per second): its data sheet's units.
+  const double scale = degrees ? kRadPerDeg : 1.0;
+  const auto number = [&](const std::string& key, double* value) {
+    double shown = *value / scale;
+    f.Number(key.c_str(), &shown);
+    *value = shown * scale;
+  };
+  number(std::string("noise_density_") + unit + "_per_sqrt_hz", &e->noise_density);
+  number(std::string("turn_on_bias_sigma_") + unit, &e->turn_on_bias_sigma);
+  number(std::string("bias_random_walk_") + unit + "_per_sqrt_s", &e->bias_random_walk);
+  f.Number("scale_error_sigma", &e->scale_error_sigma);
+  f.Degrees("misalignment_sigma_deg", &e->misalignment_sigma_rad, 0.0, 10.0);
+  f.RejectUnknownKeys();
+}
+
 void ReadImu(YamlFields f, ImuParams* p) {
+  std::string model(ToString(p->model));
+  f.OneOf("model", &model, {"mems", "ideal_velocity"});
+  p->model = model == "mems" ? ImuModel::kMems : ImuModel::kIdealVelocity;
   f.Number("rate_hz", &p->rate_hz);
+  ReadAxes(f.Map("accel"), "mps2", &p->accel, false);
+  ReadAxes(f.Map("gyro"), "dps", &p->gyro, true);
+  YamlFields a = f.Map("attitude");
+  a.Number("tilt_time_constant_s", &p->attitude.tilt_time_constant_s);
+  a.Number("gyro_bias_time_constant_s", &p->attitude.gyro_bias_time_constant_s);
+  a.Number("heading_time_constant_s", &p->attitude.heading_time_constant_s);
+  a.Degrees("magnetometer_noise_deg", &p->attitude.magnetometer_noise_rad, 0.0, 60.0);
+  a.Degrees("heading_offset_deg", &p->attitude.heading_offset_rad, -360.0, 360.0);
+  a.Degrees("heading_random_walk_deg_per_sqrt_s", &p->attitude.heading_random_walk, 0.0, 5.0);
+  a.RejectUnknownKeys();
   f.Vector("velocity_noise_mps", p->velocity_noise_mps);
   f.Vector("velocity_bias_mps", p->velocity_bias_mps);
-  f.Degrees("attitude_noise_deg", &p->attitude_noise_rad, 0.0, 90.0);
-  f.VectorDegrees("attitude_bias_deg", p->attitude_bias_rad);
-  f.Degrees("gyro_noise_dps", &p->gyro_noise_radps, 0.0, 1000.0);
-  f.VectorDegrees("gyro_bias_dps", p->gyro_bias_radps);
   f.Seed("seed", &p->seed);
   f.RejectUnknownKeys();
   f.Check(p->Validate());

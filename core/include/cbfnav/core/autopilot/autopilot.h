@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -30,6 +31,10 @@ struct AutopilotParams {
   /// time, s (0: the instantaneous body frame, as the paper): the steady tilt into the wind
   /// counts, the attitude loop's fast tilting does not feed back into the barriers.
   double body_frame_time_constant_s = 1.0;
+  /// Before the motors start the drone stands on the base this long, from its first IMU sample,
+  /// while the navigator fuses zero velocity (a flight controller's alignment on the ground), s:
+  /// the accelerometer's bias is learned before the first marker is seen.
+  double ground_alignment_s = 2.0;
 
   std::string Validate() const;
 };
@@ -69,7 +74,7 @@ class Autopilot {
 
   void Reset();
 
-  void OnImu(const InertialState& imu_N) { navigator_.AddImu(imu_N); }
+  void OnImu(const ImuSample& imu);
   bool OnPose(const RelativePoseMeasurement& measurement) {
     return navigator_.AddPose(measurement);
   }
@@ -84,6 +89,7 @@ class Autopilot {
   const AdaptiveVelocityController& velocity_controller() const { return velocity_; }
   const AutopilotParams& params() const { return params_; }
   int overruns() const { return output_.overruns; }
+  const AutopilotOutput& output() const { return output_; }
   int rotor_command_replacements() const { return output_.rotor_command_replacements; }
 
  private:
@@ -104,6 +110,7 @@ class Autopilot {
   Eigen::Vector4d last_rotor_speed_radps_ = Eigen::Vector4d::Zero();  // last usable mixer output
   bool has_last_rotor_speed_ = false;
   bool started_ = false;
+  std::optional<double> first_imu_s_;  // the ground alignment ends ground_alignment_s after
 };
 
 }  // namespace cbfnav::core

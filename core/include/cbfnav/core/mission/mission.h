@@ -17,10 +17,13 @@
 
 namespace cbfnav::core {
 
-/// A robot frame's latest valid pose and the time it was measured.
+/// A robot frame's pose now and the time it was last measured.
 struct StampedFramePose {
   FramePose pose;
   double stamp_s = 0.0;
+  /// The navigator's 1-sigma uncertainty of the drone's position in the frame now, m (the
+  /// largest axis): it grows while the frame is not seen.
+  double position_sigma_m = 0.0;
 };
 
 /// What the mission sees at one position-loop step.

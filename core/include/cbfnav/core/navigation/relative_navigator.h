@@ -10,6 +10,8 @@
 #include "cbfnav/core/control/vehicle_state.h"
 #include "cbfnav/core/frames/relative_pose.h"
 #include "cbfnav/core/mission/mission.h"
+#include "cbfnav/core/navigation/imu_sample.h"
+#include "cbfnav/core/navigation/inertial_filter.h"
 
 namespace cbfnav::core {
 
@@ -17,26 +19,31 @@ namespace cbfnav::core {
 enum class RobotFrame { kBase, kTarget };
 
 struct RelativeNavigatorParams {
-  /// Time constant of the low-pass on each frame's heading offset from the IMU's frame, s: the
-  /// markers' yaw is noisy at 30 Hz, the IMU's is smooth but its frame is not the robots'.
-  double heading_time_constant_s = 0.3;
-  /// A pose whose position jumps more than this from the prediction is rejected, m (0: off);
-  /// five rejections in a row restart the frame's track from the measurement. At 0.1 m/s the
-  /// drone moves 3 mm a frame: 0.25 m leaves room for a second of dead reckoning and a degree of
-  /// heading error at 2 m, and rejects a marker pose 20 degrees off (about 0.6 m at 1.75 m).
-  double max_innovation_m = 0.25;
+  InertialFilterParams filter;
+  /// A marker pose whose normalized innovation squared (chi-square, 4 degrees of freedom) is
+  /// above this is rejected as an outlier; five rejections in a row restart the frame's track
+  /// from the measurement. 25 passes all but 1 in 20,000 consistent poses. 0: no gate.
+  double innovation_gate_nis = 25.0;
+  /// The flight controller's tilt error (1 sigma), rad: it turns a marker's range into position
+  /// error when the pose is rotated into N.
+  double attitude_sigma_rad = 0.01;
+  /// Floors on a marker pose's noise, its covariance may be optimistic or missing: m, rad.
+  double min_position_sigma_m = 0.005;
+  double min_heading_sigma_rad = 0.01;
 
   std::string Validate() const;
 };
 
-/// The drone's onboard relative navigation: it aligns the IMU's navigation frame N (level,
-/// z-down, arbitrary heading) with each robot frame F from the marker poses, and answers
-///  - each frame's latest pose, propagated from its measurement time to now with the IMU's
-///    velocity (so latency costs no accuracy), still stamped with the measurement time (so the
-///    mission's freshness rule sees its true age);
-///  - the IMU's state expressed in F, for the velocity and attitude loops (eq. error, att_control).
-/// Only the heading of R_F^N is estimated: both frames are level (roll and pitch come from the
-/// IMU). No allocation, never throws.
+/// The drone's onboard relative navigation (docs/navigation.md): an inertial Kalman filter
+/// (InertialFilter) driven by the flight controller's specific force and attitude at the IMU's
+/// rate, fused with the marker poses of the base W and the target T. It answers
+///  - each frame's pose in D now, from the filter (so latency costs no accuracy), stamped with its
+///    latest measurement's time (so the mission's freshness rule sees its true age), with the
+///    position's uncertainty, which grows while the markers are not seen;
+///  - the drone's velocity and attitude in F, for the velocity and attitude loops (eq. error,
+///    att_control): the filter is their only source of velocity.
+/// A pose is stamped at its exposure time: it is related to now through the dead-reckoned motion
+/// since. No allocation, never throws.
 class RelativeNavigator {
  public:
   /// Throws std::invalid_argument when params.Validate() fails.
@@ -44,25 +51,29 @@ class RelativeNavigator {
 
   void Reset();
 
-  /// One IMU sample (state in N). Returns false when it was rejected (non-finite or out of
-  /// order).
-  bool AddImu(const InertialState& imu_N);
+  /// One IMU sample; `at_rest` (the drone is known to stand still: on the ground before the
+  /// motors start) adds a zero-velocity measurement. Returns false when it was rejected
+  /// (non-finite or out of order).
+  bool AddImu(const ImuSample& imu, bool at_rest = false);
 
   /// One pose measurement; its stamp may lie in the past (latency). Returns false when a frame
   /// in it was rejected (outlier, non-finite or out of order).
   bool AddPose(const RelativePoseMeasurement& measurement);
 
-  /// F's latest accepted pose in D, propagated to the latest IMU sample; none before the first.
+  /// F's pose in D now; none before F is first seen.
   std::optional<StampedFramePose> Frame(RobotFrame frame) const;
 
-  /// The latest IMU state expressed in F (identity heading offset before F is first seen).
+  /// The latest IMU state expressed in F: the filter's velocity, the flight controller's attitude
+  /// (identity heading offset before F is first seen), the gyroscope's rate.
   InertialState StateIn(RobotFrame frame) const;
+
+  /// R_F^N's heading, rad; nullopt before F is first seen.
+  std::optional<double> HeadingOffset(RobotFrame frame) const;
 
   /// How far the drone has climbed since the first IMU sample, by dead reckoning, m (0 before).
   double DeadReckonedClimb_m() const { return size_ > 0 ? -history_[newest_].s_N.z() : 0.0; }
 
-  /// R_F^N's heading, rad; nullopt before F is first seen.
-  std::optional<double> HeadingOffset(RobotFrame frame) const;
+  const InertialFilter& filter() const { return filter_; }
 
   /// Pose frames rejected as outliers by the innovation gate.
   int rejected_count() const { return rejected_; }
@@ -82,31 +93,26 @@ class RelativeNavigator {
   };
   struct FrameTrack {
     bool seen = false;
-    double heading_rad = 0.0;       // of R_F^N
-    double stamp_s = 0.0;           // of the latest accepted pose
-    Eigen::Vector3d p_F_D_at_stamp = Eigen::Vector3d::Zero();
-    Eigen::Vector3d s_N_at_stamp = Eigen::Vector3d::Zero();
-    Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+    double stamp_s = 0.0;  // of the latest accepted pose
     int consecutive_rejections = 0;
   };
 
   enum class Fusion { kFused, kNothing, kOutlier, kInvalid, kOutOfOrder };
 
-  Fusion Update(FrameTrack* track, const FramePose& pose, double stamp_s);
+  Fusion Update(int f, const FramePose& pose, double stamp_s);
   const ImuRecord& RecordAt(double stamp_s) const;
-  Eigen::Matrix3d R_F_N(const FrameTrack& track) const;
-  const FrameTrack& Track(RobotFrame frame) const;
+  Eigen::Matrix3d R_F_N(int f) const;
 
   static constexpr int kHistory = 512;  // IMU samples kept: 0.5 s at 1 kHz covers any latency
   static constexpr int kReinitializeAfter = 5;  // consecutive rejected poses that restart a track
 
   RelativeNavigatorParams params_;
+  InertialFilter filter_;
   std::array<ImuRecord, kHistory> history_;
   int newest_ = -1;
   int size_ = 0;
-  InertialState latest_imu_;
-  FrameTrack base_;
-  FrameTrack target_;
+  ImuSample latest_imu_;
+  std::array<FrameTrack, InertialFilter::kFrames> tracks_;
   int rejected_ = 0;
   int invalid_ = 0;
   int out_of_order_ = 0;

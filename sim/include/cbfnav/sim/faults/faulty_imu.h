@@ -10,7 +10,7 @@
 namespace cbfnav::sim {
 
 /// The IMU with the NaN faults of a FaultSpec: a faulty sample arrives with one field NaN, in
-/// turn the velocity, the attitude quaternion and the body rate (so each input check is hit).
+/// turn the specific force, the attitude quaternion and the body rate (so each input check is hit).
 /// No allocation per Poll().
 class FaultyImu {
  public:
@@ -18,7 +18,7 @@ class FaultyImu {
   FaultyImu(const ImuParams& params, const FaultSpec& spec, std::uint64_t seed);
 
   /// The sample taken at t_s (maybe with a NaN field), or nullopt when none is due.
-  std::optional<core::InertialState> Poll(double t_s, const PlantState& truth);
+  std::optional<core::ImuSample> Poll(double t_s, const QuadrotorPlant& plant);
 
   void Reset();
 

@@ -48,6 +48,9 @@ class QuadrotorPlant {
   double HoverRotorSpeed_radps() const;
 
   const PlantState& state() const { return state_; }
+  /// The specific force of the last step in D (its mean acceleration less gravity, in mid-step
+  /// body axes), m/s^2: what an ideal accelerometer reads; [0, 0, -9.81] at rest, level.
+  const Eigen::Vector3d& specific_force_D() const { return specific_force_D_; }
   double time_s() const { return t_s_; }
   double dt_s() const { return dt_s_; }
   const QuadrotorParams& params() const { return params_; }
@@ -74,6 +77,7 @@ class QuadrotorPlant {
   double dt_s_ = 0.001;
   double t_s_ = 0.0;
   PlantState state_;
+  Eigen::Vector3d specific_force_D_{0.0, 0.0, -9.81};
   int invalid_commands_ = 0;
 };
 

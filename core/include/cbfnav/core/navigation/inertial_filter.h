@@ -1,0 +1,92 @@
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+namespace cbfnav::core {
+
+/// What the inertial filter believes of its sensors and the world: its process noise and the
+/// initial uncertainty (docs/navigation.md).
+struct InertialFilterParams {
+  /// White noise on the specific force, m/s^2/sqrt(Hz) (the accelerometer's noise density).
+  double accel_noise_density = 1.7e-3;
+  /// Random walk of the accelerometer bias, m/s^2/sqrt(s). It also stands for the slow part of
+  /// the flight controller's tilt error, which a body-fixed bias absorbs while the heading holds.
+  double accel_bias_random_walk = 0.01;
+  /// Random walk of each robot frame's heading against N (the flight controller's heading drift),
+  /// rad/sqrt(s).
+  double heading_random_walk = 1e-3;
+  double initial_velocity_sigma_mps = 0.1;   ///< at the first IMU sample
+  double initial_accel_bias_sigma = 0.05;    ///< m/s^2, per axis
+
+  std::string Validate() const;
+};
+
+/// The error-state Kalman filter of the relative navigation. Its state is
+///   x = [v (3), b (3), y_W (3), psi_W, y_T (3), psi_T]
+/// with v the drone's velocity in N, b the accelerometer bias in D, y_F = p_N^D - p_N^F the drone
+/// relative to robot frame F's origin in N's axes, and psi_F the heading of R_F^N. With the
+/// specific force f_D and the flight controller's attitude R_N^D it propagates as
+///   v' = R_N^D (f_D - b) + g_N,   y_F' = v,   b' = w_b,   psi_F' = w_psi,
+/// and a marker pose of F measures y_F = -R_N^D p_D^F and psi_F directly: the model is linear
+/// once R_N^D is given, and the filter is a linear Kalman filter on it. Fixed-size, no allocation.
+class InertialFilter {
+ public:
+  static constexpr int kStates = 14;
+  static constexpr int kFrames = 2;  ///< 0: the base W, 1: the target T
+  using State = Eigen::Matrix<double, kStates, 1>;
+  using Covariance = Eigen::Matrix<double, kStates, kStates>;
+
+  /// Throws std::invalid_argument when params.Validate() fails.
+  explicit InertialFilter(const InertialFilterParams& params = {});
+
+  /// Zero velocity and bias with their initial uncertainty; no frame seen.
+  void Reset();
+
+  /// One IMU step of length dt_s with specific force f_D at attitude R_N_D.
+  void Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& R_N_D, double dt_s);
+
+  /// Fuses a velocity measurement in N with per-axis standard deviation sigma_mps.
+  void UpdateVelocity(const Eigen::Vector3d& v_N, double sigma_mps);
+
+  /// Starts frame `f` at y_F = y_N, psi_F = psi with the measurement's uncertainty and no
+  /// correlation with the rest (its first sighting, or a restart of its track).
+  void StartFrame(int f, const Eigen::Vector3d& y_N, double psi_rad, const Eigen::Matrix3d& R_y,
+                  double var_psi);
+
+  /// The normalized innovation squared of measuring (y_N, psi) of frame f with noise (R_y,
+  /// var_psi), before any update: chi-square with 4 degrees of freedom when all is consistent.
+  double InnovationNis(int f, const Eigen::Vector3d& y_N, double psi_rad, const Eigen::Matrix3d& R_y,
+                       double var_psi) const;
+
+  /// Fuses that measurement (the heading residual wrapped to [-pi, pi]).
+  void UpdateFrame(int f, const Eigen::Vector3d& y_N, double psi_rad, const Eigen::Matrix3d& R_y,
+                   double var_psi);
+
+  Eigen::Vector3d v_N() const { return x_.segment<3>(kVelocity); }
+  Eigen::Vector3d accel_bias_D() const { return x_.segment<3>(kBias); }
+  Eigen::Vector3d y_N(int f) const { return x_.segment<3>(FrameIndex(f)); }
+  double heading_rad(int f) const { return x_(FrameIndex(f) + 3); }
+  Eigen::Matrix3d velocity_covariance() const {
+    return P_.block<3, 3>(kVelocity, kVelocity);
+  }
+  Eigen::Matrix3d position_covariance(int f) const {
+    return P_.block<3, 3>(FrameIndex(f), FrameIndex(f));
+  }
+  double heading_variance(int f) const { return P_(FrameIndex(f) + 3, FrameIndex(f) + 3); }
+  const State& state() const { return x_; }
+  const Covariance& covariance() const { return P_; }
+  const InertialFilterParams& params() const { return params_; }
+
+ private:
+  static constexpr int kVelocity = 0;
+  static constexpr int kBias = 3;
+  static constexpr int FrameIndex(int f) { return 6 + 4 * f; }
+
+  InertialFilterParams params_;
+  State x_;
+  Covariance P_;
+};
+
+}  // namespace cbfnav::core

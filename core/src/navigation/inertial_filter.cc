@@ -1,0 +1,130 @@
+#include "cbfnav/core/navigation/inertial_filter.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/core/control/vehicle_state.h"
+#include "cbfnav/core/navigation/relative_navigator.h"
+
+namespace cbfnav::core {
+
+std::string InertialFilterParams::Validate() const {
+  return ParamCheck()
+      .InRange("accel_noise_density", accel_noise_density, 1e-6, 10.0)
+      .InRange("accel_bias_random_walk", accel_bias_random_walk, 0.0, 10.0)
+      .InRange("heading_random_walk", heading_random_walk, 0.0, 1.0)
+      .InRange("initial_velocity_sigma_mps", initial_velocity_sigma_mps, 1e-6, 100.0)
+      .InRange("initial_accel_bias_sigma", initial_accel_bias_sigma, 1e-6, 100.0)
+      .message();
+}
+
+InertialFilter::InertialFilter(const InertialFilterParams& params) : params_(params) {
+  if (std::string why = params_.Validate(); !why.empty()) {
+    throw std::invalid_argument("inertial filter: " + why);
+  }
+  Reset();
+}
+
+void InertialFilter::Reset() {
+  x_.setZero();
+  P_.setZero();
+  P_.block<3, 3>(kVelocity, kVelocity).diagonal().setConstant(
+      params_.initial_velocity_sigma_mps * params_.initial_velocity_sigma_mps);
+  P_.block<3, 3>(kBias, kBias).diagonal().setConstant(params_.initial_accel_bias_sigma *
+                                                      params_.initial_accel_bias_sigma);
+}
+
+void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& R_N_D,
+                             double dt_s) {
+  // The mean: v' = R_N^D (f_D - b) + g_N (z-down: gravity along +z), y_F' = v (trapezoid).
+  const Eigen::Vector3d v0 = x_.segment<3>(kVelocity);
+  const Eigen::Vector3d a_N =
+      R_N_D * (f_D - x_.segment<3>(kBias)) + Eigen::Vector3d(0.0, 0.0, kGravity_mps2);
+  const Eigen::Vector3d v1 = v0 + a_N * dt_s;
+  x_.segment<3>(kVelocity) = v1;
+  for (int f = 0; f < kFrames; ++f) x_.segment<3>(FrameIndex(f)) += 0.5 * dt_s * (v0 + v1);
+
+  // The covariance, P' = Phi P Phi^T + Q with Phi = I + E, E sparse: d(v)/d(b) = -R_N^D dt,
+  // d(y_F)/d(v) = I dt. Rows first (A = Phi P), then columns (A Phi^T); a few hundred flops
+  // instead of two dense 14 x 14 products.
+  const Eigen::Matrix3d R_dt = R_N_D * dt_s;
+  const Eigen::Matrix<double, 3, kStates> P_v = P_.middleRows<3>(kVelocity);
+  P_.middleRows<3>(kVelocity) -= R_dt * P_.middleRows<3>(kBias);
+  for (int f = 0; f < kFrames; ++f) P_.middleRows<3>(FrameIndex(f)) += dt_s * P_v;
+  const Eigen::Matrix<double, kStates, 3> A_v = P_.middleCols<3>(kVelocity);
+  P_.middleCols<3>(kVelocity) -= P_.middleCols<3>(kBias) * R_dt.transpose();
+  for (int f = 0; f < kFrames; ++f) P_.middleCols<3>(FrameIndex(f)) += dt_s * A_v;
+
+  const double q_v = params_.accel_noise_density * params_.accel_noise_density * dt_s;
+  const double q_b = params_.accel_bias_random_walk * params_.accel_bias_random_walk * dt_s;
+  const double q_psi = params_.heading_random_walk * params_.heading_random_walk * dt_s;
+  P_.block<3, 3>(kVelocity, kVelocity).diagonal().array() += q_v;
+  P_.block<3, 3>(kBias, kBias).diagonal().array() += q_b;
+  for (int f = 0; f < kFrames; ++f) P_(FrameIndex(f) + 3, FrameIndex(f) + 3) += q_psi;
+}
+
+void InertialFilter::UpdateVelocity(const Eigen::Vector3d& v_N, double sigma_mps) {
+  const Eigen::Matrix3d S = P_.block<3, 3>(kVelocity, kVelocity) +
+                            Eigen::Matrix3d::Identity() * (sigma_mps * sigma_mps);
+  const Eigen::Matrix<double, kStates, 3> K =
+      P_.middleCols<3>(kVelocity) * S.llt().solve(Eigen::Matrix3d::Identity());
+  x_ += K * (v_N - x_.segment<3>(kVelocity));
+  P_ -= K * P_.middleRows<3>(kVelocity);
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+}
+
+void InertialFilter::StartFrame(int f, const Eigen::Vector3d& y_N, double psi_rad,
+                                const Eigen::Matrix3d& R_y, double var_psi) {
+  const int i = FrameIndex(f);
+  x_.segment<3>(i) = y_N;
+  x_(i + 3) = WrapAngle(psi_rad);
+  P_.middleRows<4>(i).setZero();
+  P_.middleCols<4>(i).setZero();
+  P_.block<3, 3>(i, i) = R_y;
+  P_(i + 3, i + 3) = var_psi;
+}
+
+namespace {
+
+// The measurement's innovation and its covariance S = H P H^T + R for frame rows i..i+3.
+struct Innovation {
+  Eigen::Vector4d r;
+  Eigen::Matrix4d S;
+};
+
+Innovation InnovationOf(const InertialFilter::State& x, const InertialFilter::Covariance& P,
+                        int i, const Eigen::Vector3d& y_N, double psi_rad,
+                        const Eigen::Matrix3d& R_y, double var_psi) {
+  Innovation in;
+  in.r.head<3>() = y_N - x.segment<3>(i);
+  in.r(3) = WrapAngle(psi_rad - x(i + 3));
+  in.S = P.block<4, 4>(i, i);
+  in.S.topLeftCorner<3, 3>() += R_y;
+  in.S(3, 3) += var_psi;
+  return in;
+}
+
+}  // namespace
+
+double InertialFilter::InnovationNis(int f, const Eigen::Vector3d& y_N, double psi_rad,
+                                     const Eigen::Matrix3d& R_y, double var_psi) const {
+  const Innovation in = InnovationOf(x_, P_, FrameIndex(f), y_N, psi_rad, R_y, var_psi);
+  return in.r.dot(in.S.llt().solve(in.r));
+}
+
+void InertialFilter::UpdateFrame(int f, const Eigen::Vector3d& y_N, double psi_rad,
+                                 const Eigen::Matrix3d& R_y, double var_psi) {
+  const int i = FrameIndex(f);
+  const Innovation in = InnovationOf(x_, P_, i, y_N, psi_rad, R_y, var_psi);
+  const Eigen::Matrix<double, kStates, 4> K =
+      P_.middleCols<4>(i) * in.S.llt().solve(Eigen::Matrix4d::Identity());
+  x_ += K * in.r;
+  x_(i + 3) = WrapAngle(x_(i + 3));
+  P_ -= K * in.S * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+}
+
+}  // namespace cbfnav::core
