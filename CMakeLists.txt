@@ -4,7 +4,8 @@ project(cbfnav VERSION 0.1.0 LANGUAGES CXX)
 # A CBF-adaptive architecture for visual UAV navigation between two ground robots
 # (Sankaranarayanan et al., ICRA 2024). Modules, in dependency order:
 #   solvers (Eigen, Ipopt, NLopt) <- core (barriers, filters, controllers, mission)
-#   <- estimation (OpenCV ArUco, Ceres) and sim (plant, wind, sensors, camera) <- apps
+#   <- estimation (OpenCV ArUco, Ceres) and sim (plant, wind, sensors, camera) <- apps;
+#   mavlink (the MAVLink v2 codec, links and PX4's conventions; Eigen only) <- apps
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -40,6 +41,7 @@ add_subdirectory(solvers)
 add_subdirectory(core)
 add_subdirectory(estimation)
 add_subdirectory(sim)
+add_subdirectory(mavlink)
 add_subdirectory(apps)
 
 if(CBFNAV_BUILD_TESTS)

@@ -11,12 +11,22 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev   # the sanitizer build and libFuzzer (scripts/sanitize.sh)
   python3 python3-matplotlib python3-numpy
+  # The camera stream of `cbfnav sitl` / `cbfnav offboard` (RTP H.264 on UDP, as PX4's Gazebo
+  # camera): x264enc (ugly), rtph264pay/depay and udpsrc/sink (good), avdec_h264 (libav).
+  gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-plugins-ugly
+  gstreamer1.0-libav gstreamer1.0-tools
 )
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Node.js and npm run node-mavlink, the independent MAVLink implementation the codec is tested
+# against. Debian's packages, unless a node and an npm are already there (a newer Node.js
+# package replaces Debian's npm, and would conflict with it).
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  missing+=(nodejs npm)
+fi
 
 if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"
@@ -27,4 +37,13 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# node-mavlink, pinned by tests/mavlink/node/package.json and package-lock.json, into that folder
+# (node_modules is not committed). Reinstalled only when the lock file changed.
+node_dir="$(dirname "$0")/../tests/mavlink/node"
+stamp="$node_dir/node_modules/.package-lock.json"
+if [[ ! -f "$stamp" || "$node_dir/package-lock.json" -nt "$stamp" ]]; then
+  echo "setup: installing node-mavlink (npm ci in tests/mavlink/node)"
+  (cd "$node_dir" && npm ci --no-audit --no-fund --loglevel=error)
 fi

@@ -8,3 +8,4 @@ cbfnav_add_test(control_attitude_test SOURCES control_attitude_test.cc LIBS cbfn
 cbfnav_add_test(control_mixer_test SOURCES control_mixer_test.cc LIBS cbfnav::core)
 cbfnav_add_test(navigation_test SOURCES navigation_test.cc LIBS cbfnav::core)
 cbfnav_add_test(autopilot_test SOURCES autopilot_test.cc LIBS cbfnav::core)
+cbfnav_add_test(control_attitude_setpoint_test SOURCES control_attitude_setpoint_test.cc LIBS cbfnav::core)

@@ -1,10 +1,11 @@
 # Fuzz targets (docs/fuzzing.md): one LLVMFuzzerTestOneInput per file. With CBFNAV_FUZZ (clang)
 # each is a libFuzzer program; without it each is linked to corpus_runner.cc. Either way CTest
 # replays the target's seed corpus and its regressions.
-set(fuzz_targets fuzz_mission_config fuzz_campaign_config fuzz_qp_json)
+set(fuzz_targets fuzz_mission_config fuzz_campaign_config fuzz_qp_json fuzz_mavlink_decoder)
 set(fuzz_libs_fuzz_mission_config cbfnav::sim yaml-cpp)
 set(fuzz_libs_fuzz_campaign_config cbfnav::sim yaml-cpp)
 set(fuzz_libs_fuzz_qp_json cbfnav::solvers)
+set(fuzz_libs_fuzz_mavlink_decoder cbfnav::mavlink)
 
 # libFuzzer's coverage only in the readers (and what validates their results): instrumenting whole
 # libraries would slow every other test of the sanitizer build that shares these objects.
@@ -19,6 +20,8 @@ if(CBFNAV_FUZZ)
   set_source_files_properties(
     ${PROJECT_SOURCE_DIR}/solvers/src/qp_json.cc ${PROJECT_SOURCE_DIR}/solvers/src/qp_feasibility.cc
     TARGET_DIRECTORY cbfnav_solvers PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/mavlink/src/codec.cc TARGET_DIRECTORY
+                              cbfnav_mavlink PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()
 
 foreach(name ${fuzz_targets})

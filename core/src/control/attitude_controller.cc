@@ -130,22 +130,53 @@ AttitudeCommand AttitudeController::Step(const AttitudeInput& in) noexcept {
     // Only the part of tau_p along the current thrust axis -Z_D can be produced now.
     last_thrust_N_ = std::max(0.0, -in.tau_p_i.dot(R.col(2)));
   }
+  Track(R, in.omega_D, omega_des, in.dt_s, dt_valid, &out);
+  return out;
+}
+
+AttitudeCommand AttitudeController::StepSetpoint(const AttitudeSetpointInput& in) noexcept {
+  const AttitudeParams& p = params_;
+  AttitudeCommand out;
+  if (!IsUsableQuaternion(in.q_i_D) || !in.omega_D.allFinite()) {
+    out.input_invalid = true;
+    out.thrust_N = last_thrust_N_;
+    out.q_i_des = Eigen::Quaterniond(last_R_des_);
+    return out;
+  }
+  const Eigen::Matrix3d R = in.q_i_D.normalized().toRotationMatrix();
+  const bool setpoint_valid =
+      IsUsableQuaternion(in.q_i_des) && std::isfinite(in.thrust_N) && in.thrust_N >= 0.0;
+  const bool dt_valid = std::isfinite(in.dt_s) && in.dt_s >= 0.0 && in.dt_s <= p.max_dt_s;
+  const Eigen::Vector3d omega_des =
+      in.omega_des_D.allFinite() ? in.omega_des_D : Eigen::Vector3d::Zero();
+  out.input_invalid = !setpoint_valid || !dt_valid || !in.omega_des_D.allFinite();
+  if (setpoint_valid) {
+    last_R_des_ = in.q_i_des.normalized().toRotationMatrix();
+    last_thrust_N_ = in.thrust_N;
+  }
+  Track(R, in.omega_D, omega_des, in.dt_s, dt_valid, &out);
+  return out;
+}
+
+void AttitudeController::Track(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_D,
+                               const Eigen::Vector3d& omega_des, double dt_s, bool dt_valid,
+                               AttitudeCommand* out) {
+  const AttitudeParams& p = params_;
   const Eigen::Matrix3d& R_des = last_R_des_;
-  out.e_R = AttitudeError(R, R_des);
-  out.e_omega = in.omega_D;
-  if (!omega_des.isZero()) out.e_omega -= R.transpose() * (R_des * omega_des);
-  if (dt_valid && out.e_R.norm() <= p.integral_band) {
+  out->e_R = AttitudeError(R, R_des);
+  out->e_omega = omega_D;
+  if (!omega_des.isZero()) out->e_omega -= R.transpose() * (R_des * omega_des);
+  if (dt_valid && out->e_R.norm() <= p.integral_band) {
     const Eigen::Vector3d limit =
         p.max_integral_torque_Nm.cwiseQuotient(p.K_i_Nm_per_rad_s.cwiseMax(1e-12));
-    integral_ = (integral_ + in.dt_s * out.e_R).cwiseMax(-limit).cwiseMin(limit);
+    integral_ = (integral_ + dt_s * out->e_R).cwiseMax(-limit).cwiseMin(limit);
   }
-  const Eigen::Vector3d torque = -p.K_p_Nm_per_rad.cwiseProduct(out.e_R) -
-                                 p.K_d_Nms_per_rad.cwiseProduct(out.e_omega) -
+  const Eigen::Vector3d torque = -p.K_p_Nm_per_rad.cwiseProduct(out->e_R) -
+                                 p.K_d_Nms_per_rad.cwiseProduct(out->e_omega) -
                                  p.K_i_Nm_per_rad_s.cwiseProduct(integral_);  // eq. (att_control)
-  out.torque_D = torque.cwiseMax(-p.max_torque_Nm).cwiseMin(p.max_torque_Nm);
-  out.thrust_N = last_thrust_N_;
-  out.q_i_des = Eigen::Quaterniond(R_des);
-  return out;
+  out->torque_D = torque.cwiseMax(-p.max_torque_Nm).cwiseMin(p.max_torque_Nm);
+  out->thrust_N = last_thrust_N_;
+  out->q_i_des = Eigen::Quaterniond(R_des);
 }
 
 }  // namespace cbfnav::core

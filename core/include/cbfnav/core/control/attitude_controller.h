@@ -53,6 +53,19 @@ struct AttitudeInput {
 AttitudeInput MakeAttitudeInput(const InertialState& state_i, const Eigen::Vector3d& tau_p_i,
                                 double yaw_des_rad, double dt_s);
 
+/// One step's input of the attitude-setpoint entry: the attitude and thrust to fly are given
+/// (a flight controller's offboard attitude setpoint: MAVLink's SET_ATTITUDE_TARGET), instead of
+/// the force they would be derived from.
+struct AttitudeSetpointInput {
+  Eigen::Quaterniond q_i_D = Eigen::Quaterniond::Identity();    ///< measured attitude R_i^D
+  Eigen::Vector3d omega_D = Eigen::Vector3d::Zero();           ///< measured body rate, rad/s
+  Eigen::Quaterniond q_i_des = Eigen::Quaterniond::Identity();  ///< attitude to fly, R_i^des
+  double thrust_N = 0.0;  ///< collective thrust along -Z_D, N (applied as given, >= 0)
+  /// Desired body rate in the desired body frame, rad/s (feed-forward; zero when not known).
+  Eigen::Vector3d omega_des_D = Eigen::Vector3d::Zero();
+  double dt_s = 0.0;  ///< time since the previous step, s
+};
+
 /// One attitude step's output.
 struct AttitudeCommand {
   double thrust_N = 0.0;  ///< collective thrust along -Z_D: tau_p projected on the current axis
@@ -79,6 +92,14 @@ class AttitudeController {
 
   AttitudeCommand Step(const AttitudeInput& input) noexcept;
 
+  /// The attitude-setpoint entry: the same PID of eq. (att_control) on the SO(3) error to a given
+  /// R_des, with the given thrust passed through (as PX4's attitude controller does with an
+  /// offboard attitude setpoint). On a non-finite attitude or rate: zero torque and the last
+  /// valid thrust; on a setpoint quaternion that is not finite or not near unit length, or a
+  /// thrust that is not finite or negative: the last valid R_des and thrust. Each sets
+  /// input_invalid. Shares the integral and the remembered setpoint with Step().
+  AttitudeCommand StepSetpoint(const AttitudeSetpointInput& input) noexcept;
+
   /// Clears the integral and the remembered R_des and thrust.
   void Reset();
 
@@ -86,6 +107,11 @@ class AttitudeController {
   const AttitudeParams& params() const { return params_; }
 
  private:
+  // The PID toward last_R_des_ from a valid attitude R and rate; fills e_R, e_omega, torque_D,
+  // thrust_N and q_i_des of `out`.
+  void Track(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_D,
+             const Eigen::Vector3d& omega_des, double dt_s, bool dt_valid, AttitudeCommand* out);
+
   AttitudeParams params_;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d last_R_des_ = Eigen::Matrix3d::Identity();
