@@ -13,32 +13,6 @@
 #include "mission_output.h"
 
 namespace cbfnav::app {
-namespace {
-
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-// Runs the figure script (Python, matplotlib) on the output folder; 0 when it succeeded.
-int MakeFigures(const std::string& out_dir, bool quiet) {
-  const std::string script = std::string(CBFNAV_SOURCE_DIR) + "/scripts/plot_mission.py";
-  // Debian's interpreter, which has Debian's python3-matplotlib, even when another python3 comes
-  // first on the PATH.
-  const std::string python =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " " + ShellQuote(script) + " " + ShellQuote(out_dir);
-  const int status = std::system(command.c_str());
-  if (status != 0) {
-    std::cerr << "cbfnav fly: the figure script failed (" << command << ")\n";
-    return 3;
-  }
-  if (!quiet) std::cout << "figures: " << out_dir << "/figures/*.png\n";
-  return 0;
-}
-
-}  // namespace
 
 void AddFlyCommand(CLI::App* app, FlyCommand* o) {
   CLI::App* fly = app->add_subcommand("fly", "Fly one mission in simulation");
@@ -130,7 +104,7 @@ int RunFly(const FlyCommand& o) {
               << (recorder ? ", " + o.out + "/camera.avi" : std::string()) << "\n";
   }
   if (o.plots) {
-    if (const int status = MakeFigures(o.out, o.quiet); status != 0) return status;
+    if (const int status = MakeFigures(o.out, o.quiet, "cbfnav fly"); status != 0) return status;
   }
   return result.landed ? 0 : 1;
 }

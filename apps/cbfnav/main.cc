@@ -4,6 +4,8 @@
 
 #include "fly_command.h"
 #include "montecarlo_command.h"
+#include "offboard_command.h"
+#include "sitl_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"cbfnav: CBF-adaptive visual navigation of a UAV between two ground robots"};
@@ -12,6 +14,10 @@ int main(int argc, char** argv) {
   cbfnav::app::AddFlyCommand(&app, &fly);
   cbfnav::app::MonteCarloCommand montecarlo;
   cbfnav::app::AddMonteCarloCommand(&app, &montecarlo);
+  cbfnav::app::SitlCommand sitl;
+  cbfnav::app::AddSitlCommand(&app, &sitl);
+  cbfnav::app::OffboardCommand offboard;
+  cbfnav::app::AddOffboardCommand(&app, &offboard);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -19,5 +25,7 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("fly")) return cbfnav::app::RunFly(fly);
   if (app.got_subcommand("montecarlo")) return cbfnav::app::RunMonteCarlo(app, montecarlo);
+  if (app.got_subcommand("sitl")) return cbfnav::app::RunSitl(sitl);
+  if (app.got_subcommand("offboard")) return cbfnav::app::RunOffboard(offboard);
   return 2;
 }

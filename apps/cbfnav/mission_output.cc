@@ -1,6 +1,9 @@
 #include "mission_output.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
 #include <numbers>
 #include <fstream>
 #include <optional>
@@ -29,7 +32,29 @@ void Put(std::ostream& out, const std::optional<double>& v) { Put(out, v.value_o
 
 nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+std::string ShellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 }  // namespace
+
+int MakeFigures(const std::string& out_dir, bool quiet, const std::string& who) {
+  const std::string script = std::string(CBFNAV_SOURCE_DIR) + "/scripts/plot_mission.py";
+  // Debian's interpreter, which has Debian's python3-matplotlib, even when another python3 comes
+  // first on the PATH.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " " + ShellQuote(script) + " " + ShellQuote(out_dir);
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    std::cerr << who << ": the figure script failed (" << command << ")\n";
+    return 3;
+  }
+  if (!quiet) std::cout << "figures: " << out_dir << "/figures/*.png\n";
+  return 0;
+}
 
 void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& path) {
   std::ofstream out(path);

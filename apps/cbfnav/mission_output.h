@@ -17,4 +17,8 @@ void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& pat
 /// how they were handled (rejected inputs, fallback and hold events), timing.
 nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::MissionResult& result);
 
+/// Runs the figure script (scripts/plot_mission.py) on an output folder; 0 when it succeeded,
+/// 3 (with a message naming `who` and the command) when it did not.
+int MakeFigures(const std::string& out_dir, bool quiet, const std::string& who);
+
 }  // namespace cbfnav::app

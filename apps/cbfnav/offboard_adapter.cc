@@ -1,0 +1,62 @@
+#include "offboard_adapter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cbfnav/core/control/attitude_controller.h"
+
+namespace cbfnav::app {
+
+core::InertialState ToAutopilotImu(const mavlink::px4::InertialSample& sample) {
+  core::InertialState imu_N;
+  imu_N.stamp_s = sample.stamp_s;
+  imu_N.q_i_D = sample.q_N_D;
+  imu_N.omega_D = sample.omega_D;
+  imu_N.v_i = sample.v_N;
+  return imu_N;
+}
+
+AttitudeSetpoint SetpointFromAutopilot(const core::Autopilot& autopilot,
+                                       const core::AutopilotOutput& output,
+                                       const Eigen::Quaterniond& q_N_D,
+                                       const mavlink::px4::ThrustModel& thrust_model) {
+  const core::InertialState state_i = autopilot.navigator().StateIn(output.frame);
+  const Eigen::Matrix3d R_N_i = q_N_D.normalized().toRotationMatrix() * state_i.R_i_D().transpose();
+  const Eigen::Matrix3d R_i_des =
+      core::DesiredRotation(output.velocity.tau_p_i, output.yaw_setpoint_rad);
+  AttitudeSetpoint s;
+  s.q_N_des = Eigen::Quaterniond(R_N_i * R_i_des).normalized();
+  const core::MissionCommand& command = autopilot.mission_command();
+  const double scale = command.phase == core::MissionPhase::kLanded
+                           ? 0.0
+                           : std::clamp(command.thrust_scale, 0.0, 1.0);
+  const double thrust = scale * output.velocity.tau_p_i.norm();
+  s.thrust_N = std::isfinite(thrust) ? thrust : 0.0;
+  if (!s.q_N_des.coeffs().allFinite()) {
+    s = IdleSetpoint(0.0);  // never a non-finite setpoint to the vehicle
+  }
+  s.normalized = mavlink::px4::NewtonsToThrust(s.thrust_N, thrust_model);
+  return s;
+}
+
+AttitudeSetpoint IdleSetpoint(double yaw_N_rad) {
+  AttitudeSetpoint s;
+  s.q_N_des = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_N_rad, Eigen::Vector3d::UnitZ()));
+  return s;
+}
+
+mavlink::SetAttitudeTarget ToSetAttitudeTarget(const AttitudeSetpoint& s, double vehicle_time_s,
+                                               std::uint8_t target_system,
+                                               std::uint8_t target_component) {
+  mavlink::SetAttitudeTarget m;
+  m.time_boot_ms = static_cast<std::uint32_t>(std::llround(std::max(vehicle_time_s, 0.0) * 1e3));
+  m.q = {static_cast<float>(s.q_N_des.w()), static_cast<float>(s.q_N_des.x()),
+         static_cast<float>(s.q_N_des.y()), static_cast<float>(s.q_N_des.z())};
+  m.thrust = static_cast<float>(s.normalized);
+  m.type_mask = mavlink::px4::kIgnoreBodyRates;
+  m.target_system = target_system;
+  m.target_component = target_component;
+  return m;
+}
+
+}  // namespace cbfnav::app

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <string>
+
+#include "cbfnav/mavlink/px4.h"
+
+namespace cbfnav::app {
+
+/// The companion computer's side of the offboard protocol (`cbfnav offboard`).
+struct OffboardTiming {
+  double telemetry_timeout_s = 1.0;
+  double heartbeat_timeout_s = 3.0;
+  double connect_timeout_s = 30.0;
+  double stream_before_mode_s = 1.5;
+  double command_timeout_s = 1.0;
+  int command_attempts = 3;
+  double camera_timeout_s = 0.5;
+  double video_latency_s = 0.06;
+};
+
+/// The vehicle's parameters (`cbfnav sitl` flies them; on PX4 they are its parameters).
+struct VehicleParams {
+  double offboard_loss_timeout_s = 1.0;  ///< COM_OF_LOSS_T
+  double hold_before_land_s = 2.0;
+  double land_speed_mps = 0.5;           ///< MPC_LAND_SPEED
+  double attitude_rate_hz = 100.0;
+  double imu_rate_hz = 100.0;
+  double position_rate_hz = 50.0;
+  double heading_rad = 0.0;              ///< W's x axis from north, toward east
+};
+
+/// configs/px4/x500.yaml.
+struct Px4LinkConfig {
+  mavlink::px4::ThrustModel thrust;
+  OffboardTiming offboard;
+  VehicleParams vehicle;
+};
+
+/// Reads a vehicle file. Throws std::invalid_argument naming the file, the key path, the value and
+/// what was expected; unknown keys are errors.
+Px4LinkConfig LoadPx4LinkConfig(const std::string& path);
+
+}  // namespace cbfnav::app
