@@ -31,6 +31,8 @@ void OnSignal(int) { g_stop = true; }
 
 using Clock = std::chrono::steady_clock;
 
+constexpr double kCrashSpeed_mps = 1.5;  // arriving faster than this breaks the landing gear
+
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 sim::Surface SurfaceUnder(const sim::QuadrotorPlant& plant) {
@@ -76,7 +78,9 @@ nlohmann::json TruthSummary(const sim::MissionScenario& scenario, const SitlVehi
                  {"vertical_speed_mps", td->vertical_speed_mps}};
   }
   nlohmann::json events = nlohmann::json::array();
-  for (const VehicleEvent& e : v.events()) events.push_back({{"t_s", e.t_s}, {"what", e.what}});
+  for (const VehicleEvent& e : v.events()) {
+    events.push_back({{"t_s", e.t_s}, {"what", e.what}, {"setpoint_age_s", e.setpoint_age_s}});
+  }
   const IntervalStats intervals = Intervals(v.setpoint_times_s());
   const mavlink::DecoderStats& d = link.stats();
   return {
@@ -204,14 +208,22 @@ int RunSitl(const SitlCommand& o) {
                    ToString(vehicle->mode()), vehicle->armed() ? "armed   " : "disarmed",
                    p_T.x(), p_T.y(), p_T.z());
     }
+    // A crash is a hard arrival or a flip; a failsafe landing on the ground is a landing.
     const sim::Surface under = SurfaceUnder(vehicle->plant());
     const Eigen::Vector3d z_D_W = vehicle->truth().q_W_D * Eigen::Vector3d::UnitZ();
-    if (under == sim::Surface::kGround || z_D_W.z() < std::cos(80.0 * std::numbers::pi / 180.0)) {
-      outcome = under == sim::Surface::kGround ? "crashed" : "flipped";
+    const auto& touchdown = vehicle->plant().contact().last_touchdown();
+    if (touchdown && touchdown->vertical_speed_mps > kCrashSpeed_mps) {
+      outcome = "crashed";
+      break;
+    }
+    if (z_D_W.z() < std::cos(80.0 * std::numbers::pi / 180.0)) {
+      outcome = "flipped";
       break;
     }
     if (!o.keep_running && vehicle->FlightOver(1.0)) {
-      outcome = under == sim::Surface::kTargetPlatform ? "landed_on_target" : "landed_off_target";
+      outcome = under == sim::Surface::kTargetPlatform ? "landed_on_target"
+                : under == sim::Surface::kBasePlatform ? "landed_on_base"
+                                                        : "landed_on_ground";
       break;
     }
     if (t >= max_time) {

@@ -82,7 +82,7 @@ void SitlVehicle::SetMode(VehicleMode mode, bool failsafe, const std::string& wh
   if (mode != mode_ || failsafe != failsafe_) {
     std::ostringstream what;
     what << (failsafe ? "failsafe: " : "mode: ") << ToString(mode) << " (" << why << ")";
-    events_.push_back({time_s(), what.str()});
+    events_.push_back({time_s(), what.str(), std::min(setpoint_age_s(), 1e6)});
   }
   if (mode != VehicleMode::kOffboard && mode_ == VehicleMode::kOffboard) {
     // Hold where the vehicle is now, at its heading.
@@ -129,7 +129,7 @@ mavlink::CommandAck SitlVehicle::Command(const mavlink::CommandLong& c) {
       if (ok && !armed_) {
         armed_ = was_armed_ = true;
         attitude_.Reset();
-        events_.push_back({time_s(), "armed"});
+        events_.push_back({time_s(), "armed", std::min(setpoint_age_s(), 1e6)});
       }
       ack.result = ok ? px4::kResultAccepted : px4::kResultDenied;
     } else {
@@ -137,7 +137,7 @@ mavlink::CommandAck SitlVehicle::Command(const mavlink::CommandLong& c) {
       if (ok && armed_) {
         armed_ = false;
         disarmed_since_s_ = time_s();
-        events_.push_back({time_s(), "disarmed (commanded)"});
+        events_.push_back({time_s(), "disarmed (commanded)", std::min(setpoint_age_s(), 1e6)});
       }
       ack.result = ok ? px4::kResultAccepted : px4::kResultDenied;
     }
@@ -279,7 +279,7 @@ void SitlVehicle::Step(std::vector<mavlink::Message>* telemetry) {
     if (still_since_s_ >= 0.0 && t - still_since_s_ >= kLandedTime_s) {
       armed_ = false;
       disarmed_since_s_ = t;
-      events_.push_back({t, "disarmed (landed)"});
+      events_.push_back({t, "disarmed (landed)", std::min(setpoint_age_s(), 1e6)});
     }
   }
   const Eigen::Vector4d rotors = Control();

@@ -28,6 +28,7 @@ const char* ToString(VehicleMode mode);
 struct VehicleEvent {
   double t_s = 0.0;
   std::string what;
+  double setpoint_age_s = 0.0;  ///< time since the last setpoint then, s (capped at 1e6)
 };
 
 /// The simulator as a PX4-like vehicle: the plant, wind and IMU, and a flight controller that

@@ -5,3 +5,22 @@ cbfnav_add_test(cbfnav_qp_test
   LABELS apps)
 target_compile_definitions(cbfnav_qp_test PRIVATE CBFNAV_QP_PATH="$<TARGET_FILE:cbfnav-qp>")
 add_dependencies(cbfnav_qp_test cbfnav-qp)
+
+# The offboard app's adapter, protocol state machine and vehicle file, without processes.
+cbfnav_add_test(offboard_unit_test
+  SOURCES offboard_adapter_test.cc offboard_session_test.cc
+  LIBS cbfnav_offboard
+  LABELS apps mavlink)
+target_compile_definitions(offboard_unit_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# `cbfnav sitl` and `cbfnav offboard` flown against each other on loopback, in real time (about
+# a minute in all). They share the CPU-heavy camera, so they never run at the same time.
+add_executable(offboard_sitl_test offboard_sitl_test.cc)
+target_link_libraries(offboard_sitl_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                      GTest::gtest_main)
+target_compile_definitions(offboard_sitl_test PRIVATE CBFNAV_PATH="$<TARGET_FILE:cbfnav>")
+add_dependencies(offboard_sitl_test cbfnav)
+gtest_discover_tests(offboard_sitl_test
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  PROPERTIES TIMEOUT 240 LABELS "apps;mavlink;e2e" RESOURCE_LOCK cbfnav_sitl_camera
+  DISCOVERY_TIMEOUT 60)
