@@ -7,8 +7,9 @@ cd "$(dirname "$0")/.."
 source scripts/sanitizer_env.sh
 # Too slow under ASan for CI (1 to 10 min each on 2 cores, measured): whole flights, the camera
 # localization sweeps and Ipopt's randomized property sweeps. They run in Release;
-# CBFNAV_SANITIZE_SKIP= (empty) runs them here too.
-skip=${CBFNAV_SANITIZE_SKIP-'^(CameraSensingFlight|PaperSettings/IdealSensingFlight|PassthroughFlight)\.|^Localization\.(PositionErrorAgainstTruth|TargetDetectionRange)|^EveryBackend/PropertyTest\..*/ipopt'}
+# CBFNAV_SANITIZE_SKIP= (empty) runs them here too. OffboardSitl flies two processes in real
+# time with a rendered camera stream, which ASan's slowdown would make miss its deadlines.
+skip=${CBFNAV_SANITIZE_SKIP-'^(CameraSensingFlight|PaperSettings/IdealSensingFlight|PassthroughFlight|OffboardSitl)\.|^Localization\.(PositionErrorAgainstTruth|TargetDetectionRange)|^EveryBackend/PropertyTest\..*/ipopt'}
 bash scripts/setup.sh
 cmake -S . -B "$CBFNAV_SANITIZE_BUILD" -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \

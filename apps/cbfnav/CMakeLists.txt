@@ -9,7 +9,8 @@ add_library(cbfnav_offboard STATIC
   offboard_session.cc
   video_stream.cc)
 target_include_directories(cbfnav_offboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cbfnav_offboard PUBLIC cbfnav::core cbfnav::mavlink yaml-cpp ${OpenCV_LIBS})
+target_link_libraries(cbfnav_offboard PUBLIC cbfnav::core cbfnav::mavlink yaml-cpp
+                      nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_definitions(cbfnav_offboard PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(cbfnav

@@ -30,6 +30,13 @@ IntervalStats Intervals(const std::vector<double>& times_s) {
   return Stats(std::move(d));
 }
 
+nlohmann::json DecoderJson(const mavlink::DecoderStats& d) {
+  return {{"frames", d.frames},           {"bytes_skipped", d.bytes_skipped},
+          {"crc_errors", d.crc_errors},   {"unknown_ids", d.unknown_ids},
+          {"bad_lengths", d.bad_lengths}, {"unsupported", d.unsupported},
+          {"truncated", d.truncated}};
+}
+
 std::string DefaultVehicleFile() { return std::string(CBFNAV_SOURCE_DIR) + "/configs/px4/x500.yaml"; }
 
 void VehicleClock::Observe(double vehicle_stamp_s, double wall_s) {

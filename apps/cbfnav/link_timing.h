@@ -3,6 +3,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "cbfnav/mavlink/codec.h"
+
 namespace cbfnav::app {
 
 /// Order statistics of a sample (latencies, intervals), s.
@@ -15,6 +19,9 @@ struct IntervalStats {
 IntervalStats Stats(std::vector<double> values);
 /// Statistics of the intervals between consecutive times.
 IntervalStats Intervals(const std::vector<double>& times_s);
+
+/// The decoder's counts by reason, for summary.json and truth.json.
+nlohmann::json DecoderJson(const mavlink::DecoderStats& stats);
 
 /// configs/px4/x500.yaml of this source tree.
 std::string DefaultVehicleFile();

@@ -33,30 +33,9 @@ void OffboardFlightLog::OnCameraEnd(long frames, long bad_frames) {
 void OffboardFlightLog::OnPositionStep(double t_s, const core::AutopilotOutput& out,
                                        const AttitudeSetpoint& setpoint) {
   const core::MissionCommand& command = autopilot_.mission_command();
-  sim::TrajectoryRow row;
-  row.t_s = t_s;
-  row.phase = command.phase;
+  sim::TrajectoryRow row = sim::OnboardRow(t_s, autopilot_, out);
   row.p_W_D_true = row.p_T_D_true = row.p_D_W_true = row.v_W_true = kUnknown;  // onboard: no truth
   row.h_v_true = row.h_d_true = NAN;
-  if (auto base = autopilot_.navigator().Frame(core::RobotFrame::kBase)) row.p_W_D_est = base->pose.p_F_D();
-  if (auto target = autopilot_.navigator().Frame(core::RobotFrame::kTarget)) {
-    row.p_T_D_est = target->pose.p_F_D();
-  }
-  row.u_nom = command.u_nom;
-  row.u = command.u;
-  row.v_des_i = out.v_des_i;
-  row.e_i = out.velocity.e_i;
-  row.h_v = command.h_v;
-  row.h_d = command.h_d;
-  row.dcbf = autopilot_.mission().dcbf_params();
-  row.kappa_hat_N = out.velocity.kappa_hat_N;
-  row.m_hat_kg = out.velocity.m_hat_kg;
-  row.filtered = command.filtered;
-  row.filter_status = command.filter.status;
-  row.qp_status = command.filter.qp_status;
-  row.fallback_used = command.filter.fallback_used;
-  row.solve_time_s = command.filter.solve_time_s;
-  row.pose_loss = command.pose_loss;
   row.wind_speed_mps = NAN;  // not measured onboard
   thrust_normalized_.push_back(setpoint.normalized);
   const double period = 1.0 / scenario_.autopilot.position_rate_hz;
@@ -107,7 +86,6 @@ sim::MissionResult OffboardFlightLog::Finish(double t_end_s) {
 nlohmann::json OffboardFlightLog::Json(const OffboardSession& session,
                                        const mavlink::Connection& link, double speed,
                                        bool dry_run) const {
-  const mavlink::DecoderStats& d = link.stats();
   const IntervalStats frames = Intervals(frame_times_s_);
   const double span = frame_times_s_.size() > 1 ? frame_times_s_.back() - frame_times_s_.front() : 0.0;
   return {
@@ -125,10 +103,7 @@ nlohmann::json OffboardFlightLog::Json(const OffboardSession& session,
       {"frame_interval_s", StatsJson(frames)},
       {"messages_sent", link.sent()},
       {"send_failures", link.send_failures()},
-      {"decoder",
-       {{"frames", d.frames}, {"bytes_skipped", d.bytes_skipped}, {"crc_errors", d.crc_errors},
-        {"unknown_ids", d.unknown_ids}, {"bad_lengths", d.bad_lengths},
-        {"unsupported", d.unsupported}, {"truncated", d.truncated}}},
+      {"decoder", DecoderJson(link.stats())},
   };
 }
 

@@ -82,7 +82,6 @@ nlohmann::json TruthSummary(const sim::MissionScenario& scenario, const SitlVehi
     events.push_back({{"t_s", e.t_s}, {"what", e.what}, {"setpoint_age_s", e.setpoint_age_s}});
   }
   const IntervalStats intervals = Intervals(v.setpoint_times_s());
-  const mavlink::DecoderStats& d = link.stats();
   return {
       {"scenario", scenario.name},
       {"speed", speed},
@@ -99,10 +98,7 @@ nlohmann::json TruthSummary(const sim::MissionScenario& scenario, const SitlVehi
         {"jitter_std_s", intervals.std_s}}},
       {"commands_received", v.commands_received()},
       {"messages_sent", link.sent()},
-      {"decoder",
-       {{"frames", d.frames}, {"bytes_skipped", d.bytes_skipped}, {"crc_errors", d.crc_errors},
-        {"unknown_ids", d.unknown_ids}, {"bad_lengths", d.bad_lengths},
-        {"unsupported", d.unsupported}, {"truncated", d.truncated}}},
+      {"decoder", DecoderJson(link.stats())},
       {"camera",
        {{"frames_written", camera ? camera->frames_written() : 0},
         {"frames_dropped", camera ? camera->frames_dropped() : 0},

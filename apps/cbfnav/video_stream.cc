@@ -49,8 +49,10 @@ std::optional<std::uint32_t> ReadTag(const cv::Mat& frame) {
 }
 
 std::string RtpSenderPipeline(const std::string& host, int port, int key_interval) {
+  // Constant quality 14: near-lossless on the markers' edges (their corners are what PnP
+  // fits), some 10 Mbit/s at 640x416 and 30 Hz, nothing for a loopback or Ethernet link.
   return "appsrc ! videoconvert ! video/x-raw,format=I420 ! x264enc tune=zerolatency "
-         "speed-preset=ultrafast bitrate=4000 key-int-max=" + std::to_string(key_interval) +
+         "speed-preset=ultrafast pass=qual quantizer=14 key-int-max=" + std::to_string(key_interval) +
          " ! rtph264pay config-interval=1 pt=96 ! udpsink host=" + host +
          " port=" + std::to_string(port) + " sync=false async=false";
 }

@@ -26,7 +26,8 @@ cv::Mat AppendTag(const cv::Mat& image, std::uint32_t sequence);
 std::optional<std::uint32_t> ReadTag(const cv::Mat& frame);
 
 /// The GStreamer pipeline that sends grey frames as RTP H.264 to host:port (x264 tuned for zero
-/// latency, a key frame every `key_interval` frames so a late receiver starts quickly).
+/// latency at constant quality 14, a key frame every `key_interval` frames so a late receiver
+/// starts quickly).
 std::string RtpSenderPipeline(const std::string& host, int port, int key_interval);
 
 /// The receiving pipeline of udp:PORT, QGroundControl's for PX4's camera, ending in an appsink

@@ -104,15 +104,19 @@ void AttitudeController::Reset() {
   last_thrust_N_ = 0.0;
 }
 
+bool AttitudeController::UsableState(const Eigen::Quaterniond& q_i_D,
+                                     const Eigen::Vector3d& omega_D, AttitudeCommand* out) const {
+  if (IsUsableQuaternion(q_i_D) && omega_D.allFinite()) return true;
+  out->input_invalid = true;
+  out->thrust_N = last_thrust_N_;
+  out->q_i_des = Eigen::Quaterniond(last_R_des_);
+  return false;
+}
+
 AttitudeCommand AttitudeController::Step(const AttitudeInput& in) noexcept {
   const AttitudeParams& p = params_;
   AttitudeCommand out;
-  if (!IsUsableQuaternion(in.q_i_D) || !in.omega_D.allFinite()) {
-    out.input_invalid = true;
-    out.thrust_N = last_thrust_N_;
-    out.q_i_des = Eigen::Quaterniond(last_R_des_);
-    return out;
-  }
+  if (!UsableState(in.q_i_D, in.omega_D, &out)) return out;
   const Eigen::Matrix3d R = in.q_i_D.normalized().toRotationMatrix();
   const bool force_valid = in.tau_p_i.allFinite() && std::isfinite(in.yaw_des_rad);
   const bool dt_valid = std::isfinite(in.dt_s) && in.dt_s >= 0.0 && in.dt_s <= p.max_dt_s;
@@ -137,12 +141,7 @@ AttitudeCommand AttitudeController::Step(const AttitudeInput& in) noexcept {
 AttitudeCommand AttitudeController::StepSetpoint(const AttitudeSetpointInput& in) noexcept {
   const AttitudeParams& p = params_;
   AttitudeCommand out;
-  if (!IsUsableQuaternion(in.q_i_D) || !in.omega_D.allFinite()) {
-    out.input_invalid = true;
-    out.thrust_N = last_thrust_N_;
-    out.q_i_des = Eigen::Quaterniond(last_R_des_);
-    return out;
-  }
+  if (!UsableState(in.q_i_D, in.omega_D, &out)) return out;
   const Eigen::Matrix3d R = in.q_i_D.normalized().toRotationMatrix();
   const bool setpoint_valid =
       IsUsableQuaternion(in.q_i_des) && std::isfinite(in.thrust_N) && in.thrust_N >= 0.0;

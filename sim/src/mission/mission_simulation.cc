@@ -116,6 +116,36 @@ void RecordFilterEvent(const TrajectoryRow& row, const core::FilterResult& filte
 
 }  // namespace
 
+TrajectoryRow OnboardRow(double t_s, const core::Autopilot& autopilot,
+                         const core::AutopilotOutput& out) {
+  const core::MissionCommand& command = autopilot.mission_command();
+  TrajectoryRow row;
+  row.t_s = t_s;
+  row.phase = command.phase;
+  if (auto base = autopilot.navigator().Frame(core::RobotFrame::kBase)) {
+    row.p_W_D_est = base->pose.p_F_D();
+  }
+  if (auto target = autopilot.navigator().Frame(core::RobotFrame::kTarget)) {
+    row.p_T_D_est = target->pose.p_F_D();
+  }
+  row.u_nom = command.u_nom;
+  row.u = command.u;
+  row.v_des_i = out.v_des_i;
+  row.e_i = out.velocity.e_i;
+  row.h_v = command.h_v;
+  row.h_d = command.h_d;
+  row.dcbf = autopilot.mission().dcbf_params();
+  row.kappa_hat_N = out.velocity.kappa_hat_N;
+  row.m_hat_kg = out.velocity.m_hat_kg;
+  row.filtered = command.filtered;
+  row.filter_status = command.filter.status;
+  row.qp_status = command.filter.qp_status;
+  row.fallback_used = command.filter.fallback_used;
+  row.solve_time_s = command.filter.solve_time_s;
+  row.pose_loss = command.pose_loss;
+  return row;
+}
+
 std::string_view ToString(Sensing sensing) {
   return sensing == Sensing::kCamera ? "camera" : "ideal";
 }
@@ -212,37 +242,14 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
     const core::MissionCommand& command = autopilot.mission_command();
 
     if (out.position_step) {
-      TrajectoryRow row;
-      row.t_s = t;
-      row.phase = command.phase;
+      TrajectoryRow row = OnboardRow(t, autopilot, out);
       row.p_W_D_true = truth.p_W_D;
       row.p_T_D_true = world.ToTarget(truth.p_W_D);
       row.p_D_W_true = -(truth.q_W_D.conjugate() * truth.p_W_D);
-      if (auto base = autopilot.navigator().Frame(core::RobotFrame::kBase)) {
-        row.p_W_D_est = base->pose.p_F_D();
-      }
-      if (auto target = autopilot.navigator().Frame(core::RobotFrame::kTarget)) {
-        row.p_T_D_est = target->pose.p_F_D();
-      }
       row.v_W_true = truth.v_W;
-      row.u_nom = command.u_nom;
-      row.u = command.u;
-      row.v_des_i = out.v_des_i;
-      row.e_i = out.velocity.e_i;
-      row.h_v = command.h_v;
-      row.h_d = command.h_d;
       row.h_v_true = true_vcbf.Evaluate(row.p_D_W_true).h;
       true_dcbf.set_params(autopilot.mission().dcbf_params());
       row.h_d_true = true_dcbf.Evaluate(row.p_T_D_true).h;
-      row.dcbf = autopilot.mission().dcbf_params();
-      row.kappa_hat_N = out.velocity.kappa_hat_N;
-      row.m_hat_kg = out.velocity.m_hat_kg;
-      row.filtered = command.filtered;
-      row.filter_status = command.filter.status;
-      row.qp_status = command.filter.qp_status;
-      row.fallback_used = command.filter.fallback_used;
-      row.solve_time_s = command.filter.solve_time_s;
-      row.pose_loss = command.pose_loss;
       row.wind_speed_mps = wind.velocity_W().norm();
       row.rotor_speed_radps = out.rotor_speed_radps;
 

@@ -107,6 +107,10 @@ class AttitudeController {
   const AttitudeParams& params() const { return params_; }
 
  private:
+  // False (and `out` set to zero torque with the last valid thrust and R_des) for an attitude
+  // or rate that cannot be flown on.
+  bool UsableState(const Eigen::Quaterniond& q_i_D, const Eigen::Vector3d& omega_D,
+                   AttitudeCommand* out) const;
   // The PID toward last_R_des_ from a valid attitude R and rate; fills e_R, e_omega, torque_D,
   // thrust_N and q_i_des of `out`.
   void Track(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_D,

@@ -73,6 +73,13 @@ struct TrajectoryRow {
   Eigen::Vector4d rotor_speed_radps = Eigen::Vector4d::Zero();  ///< what the motors were sent
 };
 
+/// The columns of a trajectory row that the onboard software knows, as of the autopilot's last
+/// step: the phase, the navigator's estimates, the mission's and the tracker's commands and
+/// diagnostics. The truth, the wind and the rotor speeds are the caller's (left at their
+/// defaults). The simulator and the companion-computer app (`cbfnav offboard`) log the same.
+TrajectoryRow OnboardRow(double t_s, const core::Autopilot& autopilot,
+                         const core::AutopilotOutput& out);
+
 /// A position step on which the safety filter's primary backend failed: the fallback's answer
 /// was flown (kFallback, or kRelaxed), or every backend failed and the hold command was.
 struct FilterEvent {
