@@ -173,6 +173,7 @@ int RunSitl(const SitlCommand& o) {
   std::uint32_t frame_sequence = 0;
   std::size_t events_logged = 0;
   std::string outcome = "stopped";
+  bool tipped_after_disarm = false;
   const auto wall_start = Clock::now();
   const auto handle = [&](const mavlink::Decoded& frame) { vehicle->Receive(frame, &out); };
   while (!g_stop) {
@@ -205,21 +206,27 @@ int RunSitl(const SitlCommand& o) {
                    p_T.x(), p_T.y(), p_T.z());
     }
     // A crash is a hard arrival or a flip; a failsafe landing on the ground is a landing.
-    const sim::Surface under = SurfaceUnder(vehicle->plant());
     const Eigen::Vector3d z_D_W = vehicle->truth().q_W_D * Eigen::Vector3d::UnitZ();
     const auto& touchdown = vehicle->plant().contact().last_touchdown();
     if (touchdown && touchdown->vertical_speed_mps > kCrashSpeed_mps) {
       outcome = "crashed";
       break;
     }
-    if (z_D_W.z() < std::cos(80.0 * std::numbers::pi / 180.0)) {
+    const bool tipped = z_D_W.z() < std::cos(80.0 * std::numbers::pi / 180.0);
+    if (tipped && vehicle->armed()) {
       outcome = "flipped";
       break;
     }
+    if (tipped && !tipped_after_disarm) {
+      // Disarmed on a platform's edge, it fell over: the flight was over, the landing spot poor.
+      tipped_after_disarm = true;
+      if (!o.quiet) std::fprintf(stderr, "\n[%7.2f s] tipped over after disarming\n", t);
+    }
     if (!o.keep_running && vehicle->FlightOver(1.0)) {
-      outcome = under == sim::Surface::kTargetPlatform ? "landed_on_target"
-                : under == sim::Surface::kBasePlatform ? "landed_on_base"
-                                                        : "landed_on_ground";
+      const sim::Surface on = vehicle->disarmed_on();
+      outcome = on == sim::Surface::kTargetPlatform ? "landed_on_target"
+                : on == sim::Surface::kBasePlatform ? "landed_on_base"
+                                                     : "landed_on_ground";
       break;
     }
     if (t >= max_time) {
@@ -229,8 +236,9 @@ int RunSitl(const SitlCommand& o) {
   }
   if (!o.quiet) std::fprintf(stderr, "\n");
   const double wall_s = Seconds(Clock::now() - wall_start);
-  const nlohmann::json summary =
+  nlohmann::json summary =
       TruthSummary(scenario, *vehicle, outcome, *link, camera.get(), o.speed, wall_s);
+  summary["tipped_over_after_disarm"] = tipped_after_disarm;
   std::ofstream(o.out + "/truth.json") << summary.dump(2) << "\n";
   if (!o.quiet) {
     std::cout << "sitl: " << outcome << ", landing error " << summary["landing_error_m"]

@@ -75,7 +75,17 @@ std::uint32_t SitlVehicle::custom_mode() const {
 bool SitlVehicle::OnGround() const { return plant_.contact().feet_in_contact() > 0; }
 
 bool SitlVehicle::FlightOver(double settle_s) const {
-  return was_armed_ && !armed_ && OnGround() && time_s() - disarmed_since_s_ >= settle_s;
+  return was_armed_ && !armed_ && time_s() - disarmed_since_s_ >= settle_s;
+}
+
+void SitlVehicle::Disarm(const std::string& why) {
+  armed_ = false;
+  disarmed_since_s_ = time_s();
+  disarmed_on_ = sim::Surface::kNone;
+  for (int foot = 0; foot < 4 && disarmed_on_ == sim::Surface::kNone; ++foot) {
+    disarmed_on_ = plant_.contact().foot_surface(foot);
+  }
+  events_.push_back({time_s(), "disarmed (" + why + ")", std::min(setpoint_age_s(), 1e6)});
 }
 
 void SitlVehicle::SetMode(VehicleMode mode, bool failsafe, const std::string& why) {
@@ -134,11 +144,7 @@ mavlink::CommandAck SitlVehicle::Command(const mavlink::CommandLong& c) {
       ack.result = ok ? px4::kResultAccepted : px4::kResultDenied;
     } else {
       const bool ok = !armed_ || OnGround() || forced;
-      if (ok && armed_) {
-        armed_ = false;
-        disarmed_since_s_ = time_s();
-        events_.push_back({time_s(), "disarmed (commanded)", std::min(setpoint_age_s(), 1e6)});
-      }
+      if (ok && armed_) Disarm("commanded");
       ack.result = ok ? px4::kResultAccepted : px4::kResultDenied;
     }
   }
@@ -276,11 +282,7 @@ void SitlVehicle::Step(std::vector<mavlink::Message>* telemetry) {
     const bool still = OnGround() && plant_.state().v_W.norm() < kLandedSpeed_mps;
     if (!still) still_since_s_ = -1.0;
     else if (still_since_s_ < 0.0) still_since_s_ = t;
-    if (still_since_s_ >= 0.0 && t - still_since_s_ >= kLandedTime_s) {
-      armed_ = false;
-      disarmed_since_s_ = t;
-      events_.push_back({t, "disarmed (landed)", std::min(setpoint_age_s(), 1e6)});
-    }
+    if (still_since_s_ >= 0.0 && t - still_since_s_ >= kLandedTime_s) Disarm("landed");
   }
   const Eigen::Vector4d rotors = Control();
   const Eigen::Vector3d v_before = plant_.state().v_W;

@@ -60,8 +60,11 @@ class SitlVehicle {
   bool failsafe() const { return failsafe_; }
   /// Time since the last valid attitude setpoint, s (infinite before the first).
   double setpoint_age_s() const;
-  /// Disarmed on the ground for `settle_s` after having been armed.
+  /// Disarmed for `settle_s` after having been armed (on the ground: the vehicle disarms only
+  /// there, unless forced).
   bool FlightOver(double settle_s) const;
+  /// What the feet stood on when the vehicle disarmed.
+  sim::Surface disarmed_on() const { return disarmed_on_; }
   const std::vector<VehicleEvent>& events() const { return events_; }
   /// Arrival times of the setpoints, vehicle clock, s.
   const std::vector<double>& setpoint_times_s() const { return setpoint_times_; }
@@ -77,6 +80,7 @@ class SitlVehicle {
   Eigen::Vector4d HoldOrLand(const core::InertialState& imu_W);
   void Publish(std::vector<mavlink::Message>* telemetry, const Eigen::Vector3d& a_W);
   bool OnGround() const;
+  void Disarm(const std::string& why);
 
   Px4LinkConfig config_;
   sim::World world_;
@@ -101,6 +105,7 @@ class SitlVehicle {
   bool failsafe_ = false;
   double mode_since_s_ = 0.0;
   double disarmed_since_s_ = 0.0;
+  sim::Surface disarmed_on_ = sim::Surface::kNone;
   double still_since_s_ = -1.0;
   Eigen::Vector3d hold_p_W_ = Eigen::Vector3d::Zero();
   double hold_yaw_rad_ = 0.0;

@@ -14,7 +14,9 @@ cbfnav_add_test(offboard_unit_test
 target_compile_definitions(offboard_unit_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # `cbfnav sitl` and `cbfnav offboard` flown against each other on loopback, in real time (about
-# a minute in all). They share the CPU-heavy camera, so they never run at the same time.
+# 80 s in all). Rendering, encoding, decoding and localizing 30 frames a second takes most of the
+# two cores: run alone (measured: beside the rest of the suite the frame rate fell to 20 Hz and
+# the latency doubled).
 add_executable(offboard_sitl_test offboard_sitl_test.cc)
 target_link_libraries(offboard_sitl_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest
                       GTest::gtest_main)
@@ -22,5 +24,5 @@ target_compile_definitions(offboard_sitl_test PRIVATE CBFNAV_PATH="$<TARGET_FILE
 add_dependencies(offboard_sitl_test cbfnav)
 gtest_discover_tests(offboard_sitl_test
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  PROPERTIES TIMEOUT 240 LABELS "apps;mavlink;e2e" RESOURCE_LOCK cbfnav_sitl_camera
+  PROPERTIES TIMEOUT 240 LABELS "apps;mavlink;e2e" RUN_SERIAL TRUE
   DISCOVERY_TIMEOUT 60)

@@ -229,6 +229,7 @@ TEST_F(OffboardSitl, KillingTheOffboardAppMidFlightEngagesTheVehiclesFailsafe) {
   ASSERT_TRUE(land_s.has_value());
   EXPECT_NEAR(*land_s - *hold_s, 2.0, 0.01);
   ASSERT_TRUE(disarm_s.has_value());
+  // It landed where it held (the ground, or a robot) and disarmed there, in one piece.
   EXPECT_EQ(truth["outcome"].get<std::string>().rfind("landed_on_", 0), 0u) << truth["outcome"];
   std::printf("failsafe: setpoint age %.3f s at hold (COM_OF_LOSS_T 1 s), land %.2f s later, "
               "disarmed on the ground %.1f s after the hold; %.1f s wall from the kill to exit\n",
