@@ -70,7 +70,7 @@ nlohmann::json TruthSummary(const sim::MissionScenario& scenario, const SitlVehi
                             const SitlCamera* camera, double speed, double wall_s) {
   nlohmann::json touchdown = nullptr;
   double landing_error = -1.0;
-  if (const auto& td = v.plant().contact().last_touchdown(); td && v.plant().contact().touchdown_count() > 0) {
+  if (const auto& td = v.landing_touchdown()) {
     landing_error = td->p_T_D.head<2>().norm();
     touchdown = {{"t_s", td->t_s},
                  {"surface", sim::ToString(td->surface)},

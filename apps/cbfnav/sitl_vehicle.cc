@@ -57,6 +57,7 @@ SitlVehicle::SitlVehicle(const sim::MissionScenario& scenario, const Px4LinkConf
   ned_.p_NED_W = -ned_.VectorToNed(plant_.state().p_W_D);
   hold_p_W_ = plant_.state().p_W_D;
   hold_yaw_rad_ = scenario.start_yaw_rad;
+  start_z_W_ = plant_.state().p_W_D.z();
 }
 
 double SitlVehicle::setpoint_age_s() const {
@@ -287,6 +288,11 @@ void SitlVehicle::Step(std::vector<mavlink::Message>* telemetry) {
   const Eigen::Vector4d rotors = Control();
   const Eigen::Vector3d v_before = plant_.state().v_W;
   plant_.Step(rotors.allFinite() ? rotors : Eigen::Vector4d::Zero(), wind_.Step());
+  if (plant_.state().p_W_D.z() < start_z_W_ - 0.25) flew_ = true;  // z-down: above the start
+  if (plant_.contact().touchdown_count() > touchdowns_seen_) {
+    touchdowns_seen_ = plant_.contact().touchdown_count();
+    if (flew_ && !landing_touchdown_) landing_touchdown_ = plant_.contact().last_touchdown();
+  }
   if (imu_W_) Publish(telemetry, (plant_.state().v_W - v_before) / plant_.dt_s());
 }
 

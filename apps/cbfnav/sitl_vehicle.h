@@ -63,6 +63,9 @@ class SitlVehicle {
   /// Disarmed for `settle_s` after having been armed (on the ground: the vehicle disarms only
   /// there, unless forced).
   bool FlightOver(double settle_s) const;
+  /// The landing's touchdown: the first contact after the vehicle flew (more than 0.25 m above
+  /// its start), as `cbfnav fly` reports the first contact of its landing.
+  const std::optional<sim::Touchdown>& landing_touchdown() const { return landing_touchdown_; }
   /// What the feet stood on when the vehicle disarmed.
   sim::Surface disarmed_on() const { return disarmed_on_; }
   const std::vector<VehicleEvent>& events() const { return events_; }
@@ -106,6 +109,10 @@ class SitlVehicle {
   double mode_since_s_ = 0.0;
   double disarmed_since_s_ = 0.0;
   sim::Surface disarmed_on_ = sim::Surface::kNone;
+  double start_z_W_ = 0.0;
+  bool flew_ = false;
+  int touchdowns_seen_ = 0;
+  std::optional<sim::Touchdown> landing_touchdown_;
   double still_since_s_ = -1.0;
   Eigen::Vector3d hold_p_W_ = Eigen::Vector3d::Zero();
   double hold_yaw_rad_ = 0.0;
