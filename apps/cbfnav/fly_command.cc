@@ -15,40 +15,6 @@
 #include "mission_output.h"
 
 namespace cbfnav::app {
-namespace {
-
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-// Runs the figure script (Python, matplotlib) on the output folder; true when it succeeded.
-bool MakeFigures(const std::string& out_dir, bool quiet) {
-  const std::string script = (DataDir() / "scripts" / "plot_mission.py").string();
-  // Debian's interpreter, which has Debian's python3-matplotlib, even when another python3 comes
-  // first on the PATH.
-  const std::string python =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " " + ShellQuote(script) + " " + ShellQuote(out_dir);
-  const int status = std::system(command.c_str());
-  if (status != 0) {
-    std::cerr << "cbfnav fly: warning: the figure script failed (" << command << ")\n";
-    return false;
-  }
-  if (!quiet) std::cout << "figures: " << out_dir << "/figures/*.png\n";
-  return true;
-}
-
-// summary.json, or an exception naming the file.
-void WriteSummary(const nlohmann::json& summary, const std::string& path) {
-  std::ofstream out(path);
-  out << summary.dump(2) << "\n";
-  out.close();
-  if (!out) throw std::runtime_error(path + ": cannot write");
-}
-
-}  // namespace
 
 void AddFlyCommand(CLI::App* app, FlyCommand* o) {
   CLI::App* fly = app->add_subcommand("fly", "Fly one mission in simulation");
@@ -164,7 +130,7 @@ int RunFly(const FlyCommand& o) {
               << (o.save_frames ? ", " + video_path : std::string()) << "\n";
   }
   // A landing with a failed figure is still a landing: a warning, unless --strict.
-  if (o.plots && !MakeFigures(o.out, o.quiet) && o.strict) return 3;
+  if (o.plots && !MakeFigures(o.out, o.quiet, "cbfnav fly") && o.strict) return 3;
   return result.landed ? 0 : 1;
 }
 

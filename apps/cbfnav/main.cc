@@ -5,6 +5,8 @@
 #include "fly_command.h"
 #include "montecarlo_command.h"
 #include "reach_command.h"
+#include "offboard_command.h"
+#include "sitl_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"cbfnav: CBF-adaptive visual navigation of a UAV between two ground robots"};
@@ -15,6 +17,10 @@ int main(int argc, char** argv) {
   cbfnav::app::AddMonteCarloCommand(&app, &montecarlo);
   cbfnav::app::ReachCommand reach;
   cbfnav::app::AddReachCommand(&app, &reach);
+  cbfnav::app::SitlCommand sitl;
+  cbfnav::app::AddSitlCommand(&app, &sitl);
+  cbfnav::app::OffboardCommand offboard;
+  cbfnav::app::AddOffboardCommand(&app, &offboard);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -23,5 +29,7 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("fly")) return cbfnav::app::RunFly(fly);
   if (app.got_subcommand("montecarlo")) return cbfnav::app::RunMonteCarlo(app, montecarlo);
   if (app.got_subcommand("reach")) return cbfnav::app::RunReach(reach);
+  if (app.got_subcommand("sitl")) return cbfnav::app::RunSitl(sitl);
+  if (app.got_subcommand("offboard")) return cbfnav::app::RunOffboard(offboard);
   return 2;
 }

@@ -17,4 +17,11 @@ void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& pat
 /// how they were handled (rejected inputs, fallback and hold events), timing.
 nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::MissionResult& result);
 
+/// Runs the figure script (scripts/plot_mission.py, found through DataDir()) on an output folder;
+/// true when it succeeded, otherwise false with a warning naming `who` and the command.
+bool MakeFigures(const std::string& out_dir, bool quiet, const std::string& who);
+
+/// Writes summary.json; throws std::runtime_error naming the file when it cannot be written.
+void WriteSummary(const nlohmann::json& summary, const std::string& path);
+
 }  // namespace cbfnav::app

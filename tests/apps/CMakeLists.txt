@@ -9,3 +9,24 @@ cbfnav_add_test(cbfnav_fly_test SOURCES cbfnav_fly_test.cc LABELS apps)
 target_compile_definitions(cbfnav_fly_test PRIVATE CBFNAV_PATH="$<TARGET_FILE:cbfnav>"
                            CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cbfnav_fly_test cbfnav)
+
+# The offboard app's adapter, protocol state machine and vehicle file, without processes.
+cbfnav_add_test(offboard_unit_test
+  SOURCES offboard_adapter_test.cc offboard_session_test.cc
+  LIBS cbfnav_offboard
+  LABELS apps mavlink)
+target_compile_definitions(offboard_unit_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# `cbfnav sitl` and `cbfnav offboard` flown against each other on loopback, in real time (about
+# 80 s in all). Rendering, encoding, decoding and localizing 30 frames a second takes most of the
+# two cores: run alone (measured: beside the rest of the suite the frame rate fell to 20 Hz and
+# the latency doubled).
+add_executable(offboard_sitl_test offboard_sitl_test.cc)
+target_link_libraries(offboard_sitl_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                      GTest::gtest_main)
+target_compile_definitions(offboard_sitl_test PRIVATE CBFNAV_PATH="$<TARGET_FILE:cbfnav>")
+add_dependencies(offboard_sitl_test cbfnav)
+gtest_discover_tests(offboard_sitl_test
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  PROPERTIES TIMEOUT 240 LABELS "apps;mavlink;e2e" RUN_SERIAL TRUE
+  DISCOVERY_TIMEOUT 60)
