@@ -390,6 +390,21 @@ TEST_F(MissionTest, PoseLossInAscendingFliesOnThePropagatedPoseThenClimbsUpToThe
   EXPECT_EQ(capped.u, Eigen::Vector3d::Zero());
 }
 
+TEST_F(MissionTest, APropagatedPoseTooUncertainIsNotFlownOn) {
+  GoTo(MissionPhase::kAscending);
+  MissionObservation obs = At(1.0, {0.3, 0.0, -1.2});
+  mission_.Step(obs);
+  const MissionParams& p = mission_.params();
+  // Recent enough to trust by age, but the navigator's 1-sigma position error passed the bound
+  obs.t_s = 1.0 + p.climb_after_s + 0.01;
+  obs.base->position_sigma_m = p.max_position_sigma_m * 0.99;
+  EXPECT_EQ(mission_.Step(obs).pose_loss, PoseLossResponse::kPropagated);
+  obs.base->position_sigma_m = p.max_position_sigma_m * 1.01;
+  const MissionCommand& c = mission_.Step(obs);
+  EXPECT_EQ(c.pose_loss, PoseLossResponse::kClimb);
+  EXPECT_EQ(c.u, Eigen::Vector3d(0.0, 0.0, -0.1));
+}
+
 TEST_F(MissionTest, PoseLossInApproachingFliesOnThenClimbs) {
   GoTo(MissionPhase::kApproaching);
   MissionObservation obs = InTarget(1.0, {0.3, 0.0, -1.5});
@@ -481,16 +496,19 @@ TEST_F(MissionTest, LostAtTheCeilingTheFailsafeDescendsInPlaceAndLands) {
   GoTo(MissionPhase::kAscending);
   const MissionParams& p = mission_.params();
   // GIVEN the base last seen at the ceiling, then never again
+  // (the navigator's uncertainty past the bound at once: not flown on once it is stale)
   MissionObservation obs = At(1.0, {0.3, 0.0, -p.max_altitude_m});
   mission_.Step(obs);
+  obs.base->position_sigma_m = 2.0 * p.max_position_sigma_m;
+  const double lost_s = 1.0 + p.pose_timeout_s;
   MissionCommand c;
-  for (double t = 1.01; t < 1.0 + p.pose_trust_s + p.failsafe_after_s - 0.05; t += 0.01) {
+  for (double t = 1.01; t < lost_s + p.failsafe_after_s - 0.05; t += 0.01) {
     obs.t_s = t;
     c = mission_.Step(obs);
     ASSERT_EQ(c.phase, MissionPhase::kAscending) << "at t = " << t;
   }
-  for (double t = 1.0 + p.pose_trust_s + p.failsafe_after_s - 0.05;
-       t < 1.0 + p.pose_trust_s + p.failsafe_after_s + 0.05; t += 0.01) {
+  for (double t = lost_s + p.failsafe_after_s - 0.05; t < lost_s + p.failsafe_after_s + 0.05;
+       t += 0.01) {
     obs.t_s = t;
     c = mission_.Step(obs);
   }

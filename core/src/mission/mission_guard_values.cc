@@ -45,7 +45,10 @@ PoseLossResponse Mission::LossResponse(const std::optional<StampedFramePose>& po
                                        double t_s) const {
   const double age_s = Age(pose, t_s);
   if (age_s <= params_.pose_timeout_s) return PoseLossResponse::kNone;
-  if (age_s <= params_.pose_trust_s) return PoseLossResponse::kPropagated;
+  if (age_s <= params_.pose_trust_s &&
+      pose->position_sigma_m <= params_.max_position_sigma_m) {
+    return PoseLossResponse::kPropagated;
+  }
   return age_s <= params_.climb_after_s ? PoseLossResponse::kHold : PoseLossResponse::kClimb;
 }
 

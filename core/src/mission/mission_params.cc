@@ -36,6 +36,7 @@ std::string MissionParams::Validate() const {
       .InRange("land_detect_speed_mps", land_detect_speed_mps, 1e-4, touchdown_speed_mps)
       .InRange("land_detect_time_s", land_detect_time_s, 0.0, 10.0)
       .InRange("pose_timeout_s", pose_timeout_s, 1e-3, 10.0)
+      .InRange("max_position_sigma_m", max_position_sigma_m, 0.0, 100.0)
       .InRange("pose_trust_s", pose_trust_s, pose_timeout_s, 600.0)
       .InRange("climb_after_s", climb_after_s, pose_timeout_s, 600.0)
       .InRange("failsafe_after_s", failsafe_after_s, 0.0, 3600.0)

@@ -52,6 +52,7 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("land_detect_time_s", &p->land_detect_time_s);
   f.Vector("v_max_mps", p->v_max_mps);
   f.Number("pose_timeout_s", &p->pose_timeout_s);
+  f.Number("max_position_sigma_m", &p->max_position_sigma_m);
   f.Number("pose_trust_s", &p->pose_trust_s);
   f.Number("climb_after_s", &p->climb_after_s);
   f.Number("failsafe_after_s", &p->failsafe_after_s);

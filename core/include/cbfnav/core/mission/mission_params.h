@@ -79,9 +79,13 @@ struct MissionParams {
 
   // Pose loss.
   double pose_timeout_s = 0.25;  ///< a pose older than this is not fresh, s
-  /// A pose not fresh but at most this old is still flown on, filtered, as the navigator
-  /// propagates it with the IMU, s: moving toward where the frame is brings it back into view.
-  double pose_trust_s = 3.0;
+  /// A pose not fresh is still flown on, filtered, as the navigator propagates it with the IMU,
+  /// while the navigator's 1-sigma position uncertainty in its frame stays within this, m:
+  /// moving toward where the frame is brings it back into view ...
+  double max_position_sigma_m = 0.1;
+  /// ... and at most this long after its last measurement, s (however certain the filter is:
+  /// its model is a model).
+  double pose_trust_s = 10.0;
   double climb_after_s = 1.0;    ///< pose missing this long (and not trusted): climb, s
   /// At the ceiling without a pose to fly on for this long, the drone gives up and descends in
   /// place on the IMU (the failsafe phase), s.
