@@ -1,7 +1,6 @@
 # QP backends for the CBF safety filter. Knows nothing of drones.
 # A backend is one header under include/cbfnav/solvers/, its sources below, and one line in the
 # table of src/qp_solver_registry.cc. Ipopt and NLopt stay private: no public header includes them.
-# qp_json.h is cbfnav-qp's JSON-lines format, here so that tests and fuzz targets can link it.
 cbfnav_add_library(solvers
   SOURCES
     src/qp_solver.cc
@@ -13,6 +12,5 @@ cbfnav_add_library(solvers
     src/ipopt_qp_solver.cc
     src/ipopt_qp_tnlp.cc
     src/nlopt_qp_solver.cc
-    src/qp_json.cc
-  PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS PkgConfig::IPOPT NLopt::nlopt)

@@ -9,8 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cbfnav/solvers/qp_json.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
+#include "qp_json.h"
 
 namespace {
 
@@ -71,14 +71,14 @@ int main(int argc, char** argv) {
     if (IsBlank(line)) continue;
     const std::string where = "line " + std::to_string(line_number) + ": ";
     nlohmann::ordered_json output;
-    if (const std::string why = cbfnav::solvers::ParseProblemLine(line, &problem, &id); !why.empty()) {
-      output = cbfnav::solvers::InvalidInputLine(where + why, id);
+    if (const std::string why = cbfnav::qp_json::ParseProblemLine(line, &problem, &id); !why.empty()) {
+      output = cbfnav::qp_json::InvalidInputLine(where + why, id);
     } else {
       solver->Solve(problem, &result);
       if (result.status == cbfnav::solvers::QpStatus::kInvalidInput) {
         result.message = where + result.message;
       }
-      output = cbfnav::solvers::ResultLine(result, id);
+      output = cbfnav::qp_json::ResultLine(result, id);
     }
     std::cout << output.dump() << std::endl;  // flushed: callers may wait for each answer
   }

@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cbfnav/solvers/qp_json.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
+#include "qp_json.h"
 
 namespace {
 
@@ -184,7 +184,7 @@ TEST(CbfnavQp, ALineCannotAskForMoreMemoryThanItHolds) {
   line += "]}";
   cbfnav::solvers::QpProblem problem;
   json id;
-  EXPECT_EQ(cbfnav::solvers::ParseProblemLine(line, &problem, &id),
+  EXPECT_EQ(cbfnav::qp_json::ParseProblemLine(line, &problem, &id),
             "A[1] is number, expected an array of numbers");
   EXPECT_EQ(problem.A.size(), 0);
 }

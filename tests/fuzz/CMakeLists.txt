@@ -4,7 +4,7 @@
 set(fuzz_targets fuzz_mission_config fuzz_campaign_config fuzz_qp_json)
 set(fuzz_libs_fuzz_mission_config cbfnav::sim yaml-cpp)
 set(fuzz_libs_fuzz_campaign_config cbfnav::sim yaml-cpp)
-set(fuzz_libs_fuzz_qp_json cbfnav::solvers)
+set(fuzz_libs_fuzz_qp_json cbfnav_qp_json)
 
 # libFuzzer's coverage only in the readers (and what validates their results): instrumenting whole
 # libraries would slow every other test of the sanitizer build that shares these objects.
@@ -16,8 +16,9 @@ if(CBFNAV_FUZZ)
                                   PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
     endif()
   endforeach()
-  set_source_files_properties(
-    ${PROJECT_SOURCE_DIR}/solvers/src/qp_json.cc ${PROJECT_SOURCE_DIR}/solvers/src/qp_feasibility.cc
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/apps/cbfnav_qp/qp_json.cc
+    TARGET_DIRECTORY cbfnav_qp_json PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/solvers/src/qp_feasibility.cc
     TARGET_DIRECTORY cbfnav_solvers PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()
 

@@ -7,9 +7,9 @@
 #include <memory>
 #include <string>
 
-#include "cbfnav/solvers/qp_json.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
 #include "fuzz_contract.h"
+#include "qp_json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::unique_ptr<cbfnav::solvers::QpSolver> solver =
@@ -20,12 +20,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     cbfnav::solvers::QpResult result;
     nlohmann::ordered_json id;
     nlohmann::ordered_json output;
-    if (const std::string why = cbfnav::solvers::ParseProblemLine(line, &problem, &id);
+    if (const std::string why = cbfnav::qp_json::ParseProblemLine(line, &problem, &id);
         !why.empty()) {
-      output = cbfnav::solvers::InvalidInputLine(why, id);
+      output = cbfnav::qp_json::InvalidInputLine(why, id);
     } else {
       solver->Solve(problem, &result);
-      output = cbfnav::solvers::ResultLine(result, id);
+      output = cbfnav::qp_json::ResultLine(result, id);
     }
     // ParseProblemLine and the result lines promise not to throw: any exception is a bug here.
     try {

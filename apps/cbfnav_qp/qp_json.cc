@@ -1,12 +1,13 @@
-#include "cbfnav/solvers/qp_json.h"
+#include "qp_json.h"
 
 #include <array>
 #include <string_view>
 
-namespace cbfnav::solvers {
+namespace cbfnav::qp_json {
 namespace {
 
 using json = nlohmann::ordered_json;
+using solvers::QpStatus;
 
 constexpr std::array<std::string_view, 5> kKeys = {"u_nom", "A", "b", "lo", "hi"};
 
@@ -114,7 +115,7 @@ json ResultLine(const QpResult& result, const json& id) {
   if (solved) {
     for (Eigen::Index j = 0; j < result.u.size(); ++j) line["u"].push_back(result.u[j]);
   }
-  line["status"] = std::string(ToString(result.status));
+  line["status"] = std::string(solvers::ToString(result.status));
   line["iterations"] = result.iterations;
   line["solve_time_s"] = result.solve_time_s;
   line["objective"] = solved ? json(result.objective) : json();
@@ -129,4 +130,4 @@ json InvalidInputLine(const std::string& message, const json& id) {
   return ResultLine(result, id);
 }
 
-}  // namespace cbfnav::solvers
+}  // namespace cbfnav::qp_json

@@ -1,7 +1,8 @@
 #pragma once
 
 // The JSON-lines format of cbfnav-qp (docs/cbfnav_qp.md): one QP per line in, one result per
-// line out. Lives here, not in the app, so that tests and the fuzz target can link it.
+// line out. A small library beside the app (cbfnav_qp_json), so that the app, its test and the
+// fuzz target share it while the solver library stays free of JSON.
 
 #include <string>
 
@@ -10,7 +11,10 @@
 #include "cbfnav/solvers/qp_problem.h"
 #include "cbfnav/solvers/qp_result.h"
 
-namespace cbfnav::solvers {
+namespace cbfnav::qp_json {
+
+using solvers::QpProblem;
+using solvers::QpResult;
 
 /// Parses one input line {"u_nom": [..], "A": [[..], ..], "b": [..], "lo": [..], "hi": [..]}
 /// (plus an optional "id" of any type, echoed back) into *problem and *id. Returns an empty
@@ -28,4 +32,4 @@ nlohmann::ordered_json ResultLine(const QpResult& result, const nlohmann::ordere
 nlohmann::ordered_json InvalidInputLine(const std::string& message,
                                         const nlohmann::ordered_json& id);
 
-}  // namespace cbfnav::solvers
+}  // namespace cbfnav::qp_json
