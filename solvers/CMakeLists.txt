@@ -6,9 +6,11 @@ cbfnav_add_library(solvers
     src/qp_solver.cc
     src/qp_solver_registry.cc
     src/qp_feasibility.cc
+    src/qp_optimality.cc
+    src/cycle_clock.cc
     src/option_reader.cc
     src/analytic_qp_solver.cc
-    src/active_set_enumerator.cc
+    src/dual_active_set.cc
     src/ipopt_qp_solver.cc
     src/ipopt_qp_tnlp.cc
     src/nlopt_qp_solver.cc

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "active_set_enumerator.h"
+#include "dual_active_set.h"
 #include "option_reader.h"
 #include "qp_feasibility.h"
 
@@ -14,20 +14,22 @@ bool AnalyticQpSolver::Options::IsValid(std::string* why) const {
   // Up to the re-check's tolerance, so that an answer accepted here is accepted by Solve().
   return check.InRange("feasibility_tolerance", feasibility_tolerance, 0.0,
                        kFeasibilityTolerance) &&
-         check.InRange("max_active_sets", max_active_sets, 1,
-                       internal::ActiveSetEnumerator::kMaxCandidates);
+         check.InRange("max_steps", max_steps, 1, 1'000'000);
 }
 
 AnalyticQpSolver::Options AnalyticQpSolver::Options::FromMap(const SolverOptionMap& options) {
   return internal::ParseOptions<Options>(kId, options, [](auto& reader, Options& parsed) {
     reader.Read("feasibility_tolerance", &parsed.feasibility_tolerance);
-    reader.Read("max_active_sets", &parsed.max_active_sets);
+    reader.Read("max_steps", &parsed.max_steps);
   });
 }
 
 AnalyticQpSolver::AnalyticQpSolver() : AnalyticQpSolver(Options{}) {}
 
-AnalyticQpSolver::AnalyticQpSolver(const Options& options) : options_(options) {
+AnalyticQpSolver::AnalyticQpSolver(const Options& options)
+    : options_(options),
+      rows3_(std::make_unique<internal::DualActiveSet<3>>()),
+      rows_(std::make_unique<internal::DualActiveSet<Eigen::Dynamic>>()) {
   internal::RequireValid(options_);
 }
 
@@ -37,27 +39,24 @@ void AnalyticQpSolver::DoSolve(const QpProblem& problem, QpResult* result) {
   result->status = SolveValidated(problem, &result->u, &result->iterations);
   if (result->status == QpStatus::kInfeasible) {
     result->message = "no u in the box satisfies A u >= b";
-  } else if (result->status == QpStatus::kUnsupported) {
-    result->message = "m = " + std::to_string(problem.num_rows()) +
-                      " rows and n = " + std::to_string(problem.num_vars()) +
-                      " variables need more than " +
-                      "max_active_sets = " + std::to_string(options_.max_active_sets) +
-                      " candidate active sets (3^n 2^m); use ipopt or nlopt";
+  } else if (result->status == QpStatus::kSolverError) {
+    result->message = "the dual active-set method reached max_steps = " +
+                      std::to_string(options_.max_steps) + " (rounding-induced cycling)";
   }
 }
 
 QpStatus AnalyticQpSolver::SolveValidated(const QpProblem& problem, Eigen::VectorXd* u,
-                                          int* candidates) {
-  int examined = 0;
+                                          int* steps) {
+  int taken = 0;
   QpStatus status;
   if (problem.num_rows() <= 1) {
     status = SolveOneRow(problem, u);
+  } else if (problem.num_vars() == 3) {
+    status = rows3_->Solve(problem, options_.feasibility_tolerance, options_.max_steps, u, &taken);
   } else {
-    if (!enumerator_) enumerator_ = std::make_unique<internal::ActiveSetEnumerator>();
-    status = enumerator_->Solve(problem, options_.feasibility_tolerance, options_.max_active_sets,
-                                u, &examined);
+    status = rows_->Solve(problem, options_.feasibility_tolerance, options_.max_steps, u, &taken);
   }
-  if (candidates != nullptr) *candidates = examined;
+  if (steps != nullptr) *steps = taken;
   return status;
 }
 

@@ -6,9 +6,9 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
+#include "cbfnav/solvers/format_number.h"
 #include "ipopt_qp_tnlp.h"
 #include "option_reader.h"
-#include "qp_feasibility.h"
 
 namespace cbfnav::solvers {
 namespace {
@@ -32,14 +32,14 @@ StatusMapping MapStatus(Ipopt::ApplicationReturnStatus code) {
       return {QpStatus::kSolverError, "Ipopt: search direction became too small"};
     case Ipopt::Diverging_Iterates:
       return {QpStatus::kSolverError, "Ipopt: iterates diverged"};
-    case Ipopt::User_Requested_Stop:
+    case Ipopt::User_Requested_Stop:  // DoSolve tells a stop for max_time_s apart
       return {QpStatus::kSolverError, "Ipopt: stop requested by the TNLP"};
     case Ipopt::Feasible_Point_Found:
       return {QpStatus::kSolverError, "Ipopt: stopped at a feasible point only"};
     case Ipopt::Maximum_Iterations_Exceeded:
       return {QpStatus::kIterationLimit, "Ipopt: max_iterations reached"};
-    case Ipopt::Maximum_CpuTime_Exceeded:
-      return {QpStatus::kIterationLimit, "Ipopt: max_time_s (CPU time) reached"};
+    case Ipopt::Maximum_CpuTime_Exceeded:  // max_cpu_time is left at 1e6 s: not expected
+      return {QpStatus::kIterationLimit, "Ipopt: max_cpu_time reached"};
     case Ipopt::Restoration_Failed:
       return {QpStatus::kSolverError, "Ipopt: restoration phase failed"};
     case Ipopt::Error_In_Step_Computation:
@@ -71,7 +71,8 @@ bool IpoptQpSolver::Options::IsValid(std::string* why) const {
   return check.Positive("tolerance", tolerance) &&
          check.AtLeast("max_iterations", max_iterations, 1) &&
          check.Positive("max_time_s", max_time_s, " s") && check.Positive("mu_init", mu_init) &&
-         check.OneOf("mu_strategy", mu_strategy, {"monotone", "adaptive"});
+         check.OneOf("mu_strategy", mu_strategy, {"monotone", "adaptive"}) &&
+         check.InRange("optimality_tolerance", optimality_tolerance, 1e-12, 1.0);
 }
 
 IpoptQpSolver::Options IpoptQpSolver::Options::FromMap(const SolverOptionMap& options) {
@@ -82,6 +83,7 @@ IpoptQpSolver::Options IpoptQpSolver::Options::FromMap(const SolverOptionMap& op
     reader.Read("mu_strategy", &parsed.mu_strategy);
     reader.Read("mu_init", &parsed.mu_init);
     reader.Read("warm_start", &parsed.warm_start);
+    reader.Read("optimality_tolerance", &parsed.optimality_tolerance);
   });
 }
 
@@ -108,7 +110,9 @@ IpoptQpSolver::IpoptQpSolver(const Options& options)
             // (u_nom a hair inside the box) bias an interior point by about mu / distance.
             list.SetNumericValue("mu_min", std::min(1e-11, 0.1 * options_.tolerance)) &&
             list.SetIntegerValue("max_iter", options_.max_iterations) &&
-            list.SetNumericValue("max_cpu_time", options_.max_time_s) &&
+            // Wall time is limited per iteration by the TNLP (max_time_s); Ipopt's own CPU-time
+            // limit would count every thread of the process, so it stays at its 1e6 s default.
+            list.SetNumericValue("max_cpu_time", 1e6) &&
             list.SetStringValue("mu_strategy", options_.mu_strategy) &&
             list.SetNumericValue("mu_init", options_.mu_init) &&
             // Tuned for a tiny, well-scaled, convex QP where MUMPS' per-call overhead dominates:
@@ -132,7 +136,7 @@ IpoptQpSolver::~IpoptQpSolver() = default;
 
 void IpoptQpSolver::DoSolve(const QpProblem& problem, QpResult* result) {
   Impl& impl = *impl_;
-  impl.tnlp->BeginSolve(&problem);
+  impl.tnlp->BeginSolve(&problem, options_.max_time_s);
   const bool warm =
       options_.warm_start && impl.tnlp->HasWarmStart(problem.num_vars(), problem.num_rows());
   impl.app->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
@@ -146,6 +150,12 @@ void IpoptQpSolver::DoSolve(const QpProblem& problem, QpResult* result) {
   }
   if (impl.tnlp->finalized()) result->u = impl.tnlp->x();
 
+  if (code == Ipopt::User_Requested_Stop && impl.tnlp->stopped_for_time()) {
+    result->status = QpStatus::kIterationLimit;
+    result->message = "Ipopt: stopped at max_time_s = " + FormatNumber(options_.max_time_s) +
+                      " s of wall time";
+    return;
+  }
   const StatusMapping mapping = MapStatus(code);
   result->status = mapping.status;
   if (mapping.status == QpStatus::kSolved && !impl.tnlp->finalized()) {

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "qp_feasibility.h"
-
 namespace cbfnav::solvers::internal {
 
 using Ipopt::Index;
@@ -21,12 +19,21 @@ void Store(Index size, const Number* values, Eigen::VectorXd* into) {
 
 }  // namespace
 
-void IpoptQpTnlp::BeginSolve(const QpProblem* problem) {
+void IpoptQpTnlp::BeginSolve(const QpProblem* problem, double max_time_s) {
   problem_ = problem;
   finalized_ = false;
-  lo_ = problem->lo;
-  hi_ = problem->hi;
-  PinForcedFaces(*problem, lo_.data(), hi_.data());
+  stopped_for_time_ = false;
+  deadline_ = std::chrono::steady_clock::now() +
+              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                  std::chrono::duration<double>(max_time_s));
+}
+
+bool IpoptQpTnlp::intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number,
+                                        Number, Number, Number, Number, Number, Index,
+                                        const Ipopt::IpoptData*,
+                                        Ipopt::IpoptCalculatedQuantities*) {
+  stopped_for_time_ = std::chrono::steady_clock::now() >= deadline_;
+  return !stopped_for_time_;
 }
 
 bool IpoptQpTnlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -42,8 +49,8 @@ bool IpoptQpTnlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_
 bool IpoptQpTnlp::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                                   Number* g_u) {
   for (Index j = 0; j < n; ++j) {
-    x_l[j] = lo_[j];
-    x_u[j] = hi_[j];
+    x_l[j] = problem_->lo[j];
+    x_u[j] = problem_->hi[j];
   }
   for (Index i = 0; i < m; ++i) {
     g_l[i] = problem_->b[i];
@@ -58,7 +65,7 @@ bool IpoptQpTnlp::get_starting_point(Index n, bool init_x, Number* x, bool init_
   if (init_x) {
     for (Index j = 0; j < n; ++j) {
       const Number start = warm ? warm_x_[j] : problem_->u_nom[j];
-      x[j] = std::clamp(start, lo_[j], hi_[j]);
+      x[j] = std::clamp(start, problem_->lo[j], problem_->hi[j]);
     }
   }
   if ((init_z || init_lambda) && !warm) return false;  // asked for multipliers we do not have

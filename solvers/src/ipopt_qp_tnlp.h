@@ -3,6 +3,8 @@
 // The QP as an Ipopt TNLP (internal header: the only place besides ipopt_qp_solver.cc that sees
 // Ipopt's headers).
 
+#include <chrono>
+
 #include <Eigen/Core>
 #include <IpTNLP.hpp>
 
@@ -14,13 +16,12 @@ namespace cbfnav::solvers::internal {
 /// Remembers the last solution and multipliers, and offers them as the next starting point.
 class IpoptQpTnlp final : public Ipopt::TNLP {
  public:
-  /// Sets the problem of the next solve (it must outlive that solve).
-  /// The box handed to Ipopt is the problem's with the forced faces pinned (PinForcedFaces):
-  /// on the filter's relaxed rows the feasible set has no interior, which an interior-point
-  /// method approaches only slowly.
-  void BeginSolve(const QpProblem* problem);
+  /// Sets the problem of the next solve (it must outlive that solve) and its wall-time limit.
+  void BeginSolve(const QpProblem* problem, double max_time_s);
   /// Drops the problem pointer once the solve is over.
   void EndSolve() { problem_ = nullptr; }
+  /// Whether the last solve was stopped (User_Requested_Stop) because its wall time ran out.
+  bool stopped_for_time() const { return stopped_for_time_; }
   /// Whether Ipopt has handed back a point (finalize_solution) since BeginSolve.
   bool finalized() const { return finalized_; }
   /// Whether a converged solution and its multipliers of the same shape (n, m) are stored.
@@ -49,6 +50,14 @@ class IpoptQpTnlp final : public Ipopt::TNLP {
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
               Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess,
               Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override;
+  /// Stops the solve (Ipopt then returns User_Requested_Stop) once max_time_s of wall time has
+  /// passed since BeginSolve.
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu,
+                             Ipopt::Number d_norm, Ipopt::Number regularization_size,
+                             Ipopt::Number alpha_du, Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
+                             const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
                          const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
                          const Ipopt::Number* g, const Ipopt::Number* lambda,
@@ -59,7 +68,8 @@ class IpoptQpTnlp final : public Ipopt::TNLP {
   const QpProblem* problem_ = nullptr;
   bool has_solution_ = false;
   bool finalized_ = false;
-  Eigen::VectorXd lo_, hi_;  // the box given to Ipopt
+  bool stopped_for_time_ = false;
+  std::chrono::steady_clock::time_point deadline_;
   Eigen::VectorXd x_;                              // the last point Ipopt returned
   Eigen::VectorXd warm_x_, z_lo_, z_hi_, lambda_;  // the last converged one, with multipliers
 };

@@ -8,13 +8,12 @@
 
 #include <nlopt.hpp>
 
+#include "cbfnav/solvers/format_number.h"
 #include "option_reader.h"
 #include "qp_feasibility.h"
 
 namespace cbfnav::solvers {
 namespace {
-
-using internal::FormatNumber;
 
 bool IsAuglag(const std::string& algorithm) {
   return algorithm.find("AUGLAG") != std::string::npos;
@@ -31,12 +30,8 @@ bool NeedsFeasibleStart(const std::string& algorithm) {
 void MoveOntoRow(const QpProblem& problem, std::vector<double>* x) {
   const int n = problem.num_vars();
   double at_x = 0.0;
-  double at_corner = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const double a = problem.A(0, j);
-    at_x += a * (*x)[j];
-    at_corner += a * (a > 0.0 ? problem.hi[j] : problem.lo[j]);
-  }
+  for (int j = 0; j < n; ++j) at_x += problem.A(0, j) * (*x)[j];
+  const double at_corner = RowSupremumOverBox(problem.A.row(0), problem.lo, problem.hi);
   if (at_x >= problem.b[0] || at_corner <= at_x) return;
   const double s = std::min(1.0, (problem.b[0] - at_x) / (at_corner - at_x));
   for (int j = 0; j < n; ++j) {
@@ -83,7 +78,8 @@ bool NloptQpSolver::Options::IsValid(std::string* why) const {
          check.InRange("relative_objective_tolerance", relative_objective_tolerance, 0.0, 1.0) &&
          check.InRange("constraint_tolerance", constraint_tolerance, 0.0, kFeasibilityTolerance) &&
          check.AtLeast("max_iterations", max_iterations, 1) &&
-         check.Positive("max_time_s", max_time_s, " s");
+         check.Positive("max_time_s", max_time_s, " s") &&
+         check.InRange("optimality_tolerance", optimality_tolerance, 1e-12, 1.0);
 }
 
 NloptQpSolver::Options NloptQpSolver::Options::FromMap(const SolverOptionMap& options) {
@@ -96,6 +92,7 @@ NloptQpSolver::Options NloptQpSolver::Options::FromMap(const SolverOptionMap& op
     reader.Read("max_iterations", &parsed.max_iterations);
     reader.Read("max_time_s", &parsed.max_time_s);
     reader.Read("warm_start", &parsed.warm_start);
+    reader.Read("optimality_tolerance", &parsed.optimality_tolerance);
   });
 }
 
@@ -177,7 +174,7 @@ void NloptQpSolver::DoSolve(const QpProblem& problem, QpResult* result) {
   if (const int row = internal::FirstUnreachableRow(problem, kFeasibilityTolerance); row >= 0) {
     result->status = QpStatus::kInfeasible;
     result->message = "row " + std::to_string(row) + " cannot be met anywhere in the box: sup " +
-                      FormatNumber(internal::RowSupremumOverBox(problem, row)) +
+                      FormatNumber(RowSupremumOverBox(problem.A.row(row), problem.lo, problem.hi)) +
                       " < b = " + FormatNumber(problem.b[row]);
     return;
   }
@@ -189,9 +186,6 @@ void NloptQpSolver::DoSolve(const QpProblem& problem, QpResult* result) {
     impl.lo[j] = problem.lo[j];
     impl.hi[j] = problem.hi[j];
   }
-  // On the filter's relaxed rows SLSQP's subproblem degenerates (NLopt reports a failure) and
-  // the AUGLAG family's penalty stalls; pinning the forced coordinates avoids both.
-  internal::PinForcedFaces(problem, impl.lo.data(), impl.hi.data());
   for (int j = 0; j < n; ++j) {
     const double start =
         options_.warm_start && impl.has_last_solution ? impl.x[j] : problem.u_nom[j];
@@ -249,7 +243,8 @@ void NloptQpSolver::DoSolve(const QpProblem& problem, QpResult* result) {
       return;
     case nlopt::MAXTIME_REACHED:
       result->status = QpStatus::kIterationLimit;
-      result->message = "stopped at max_time_s = " + FormatNumber(options_.max_time_s);
+      result->message =
+          "stopped at max_time_s = " + FormatNumber(options_.max_time_s) + " s of wall time";
       return;
     case nlopt::STOPVAL_REACHED:
       result->status = QpStatus::kSolverError;

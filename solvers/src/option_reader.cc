@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "qp_feasibility.h"
+#include "cbfnav/solvers/format_number.h"
 
 namespace cbfnav::solvers::internal {
 namespace {

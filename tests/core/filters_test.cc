@@ -109,6 +109,46 @@ TEST_P(CbfQpFilterWithBackend, DeepInsideTheUnsafeSetRelaxesToTheBestAdmissibleC
   EXPECT_NEAR(r.margin, 0.1 - 4.375, kTol);
 }
 
+TEST_P(CbfQpFilterWithBackend, EnforcesExtraRowsBesideTheBarrier) {
+  // GIVEN the descending plane (row 0: -u_z >= 0 at h = 0) and two extra walls, -u_x >= -0.02
+  // and -u_y >= -0.03 (u_x <= 0.02, u_y <= 0.03), all in the target frame
+  // WHEN the drone asks for u_nom = (0.1, 0.1, 0.1)
+  // THEN each row clips its own coordinate: u = (0.02, 0.03, 0), every row active.
+  const DescendingCbf plane({.K1 = 2.38, .K2 = 0.0, .K3 = 1.75});
+  FilterRequest request = Request(plane, 3.5, {0.4, 0.2, -1.75}, {0.1, 0.1, 0.1});
+  request.extra_rows.push_back({Eigen::Vector3d(-1.0, 0.0, 0.0), -0.02});
+  request.extra_rows.push_back({Eigen::Vector3d(0.0, -1.0, 0.0), -0.03});
+  const FilterResult r = filter_.Filter(request);
+  ASSERT_EQ(r.status, FilterStatus::kFiltered) << r.message;
+  EXPECT_NEAR((r.u - Eigen::Vector3d(0.02, 0.03, 0.0)).norm(), 0.0, kTol);
+  ASSERT_EQ(r.rows.size(), 3);
+  for (const FilterRow& row : r.rows) EXPECT_NEAR(row.margin, 0.0, kTol);
+  EXPECT_EQ(r.rows[1].bound, -0.02);
+  EXPECT_EQ(r.rows[1].enforced_bound, -0.02);
+  // The single-barrier view is row 0's.
+  EXPECT_EQ(r.constraint_row, r.rows[0].row);
+  EXPECT_EQ(r.margin, r.rows[0].margin);
+}
+
+TEST_P(CbfQpFilterWithBackend, RelaxesAnExtraRowToItsSupAndPinsItsFace) {
+  // An extra row u_x + u_y >= 0.5 cannot hold in the +-0.1 box (sup 0.2): it is relaxed to
+  // 0.2, which only u_x = u_y = 0.1 meets; u_z is free there and follows the plane's row,
+  // -u_z >= 0 with u_nom_z = 0.05 (so u_z = 0). Every backend gets the face pinned, so even the
+  // iterative ones solve it.
+  const DescendingCbf plane({.K1 = 2.38, .K2 = 0.0, .K3 = 1.75});
+  FilterRequest request = Request(plane, 3.5, {0.4, 0.2, -1.75}, {-0.05, 0.02, 0.05});
+  request.extra_rows.push_back({Eigen::Vector3d(1.0, 1.0, 0.0), 0.5});
+  const FilterResult r = filter_.Filter(request);
+  ASSERT_EQ(r.status, FilterStatus::kRelaxed) << r.message;
+  EXPECT_EQ(r.u.x(), 0.1);
+  EXPECT_EQ(r.u.y(), 0.1);
+  EXPECT_NEAR(r.u.z(), 0.0, kTol);
+  EXPECT_EQ(r.rows[1].bound, 0.5);
+  EXPECT_NEAR(r.rows[1].enforced_bound, 0.2, 1e-15);
+  EXPECT_NEAR(r.rows[1].margin, 0.2 - 0.5, 1e-15);
+  EXPECT_EQ(r.rows[0].enforced_bound, r.rows[0].bound);  // row 0 was not relaxed
+}
+
 INSTANTIATE_TEST_SUITE_P(AllBackends, CbfQpFilterWithBackend,
                          ::testing::ValuesIn(solvers::KnownQpSolverIds()),
                          [](const auto& info) { return info.param; });
@@ -135,6 +175,31 @@ TEST(CbfQpFilter, AFailedBackendHoldsInsteadOfPassingTheNominalCommand) {
   EXPECT_THAT(r.message, HasSubstr("failing: always fails"));
 }
 
+// A backend that calls a feasible but non-optimal point solved: Solve()'s KKT re-check turns it
+// into kInaccurate, which the filter treats as a failed solve.
+class SloppySolver final : public solvers::QpSolver {
+ public:
+  std::string_view id() const override { return "sloppy"; }
+
+ private:
+  void DoSolve(const solvers::QpProblem& problem, solvers::QpResult* result) override {
+    result->u = Eigen::Vector3d::Zero().cwiseMax(problem.lo).cwiseMin(problem.hi);  // hold
+    result->status = solvers::QpStatus::kSolved;
+  }
+};
+
+TEST(CbfQpFilter, AnInaccurateAnswerIsAFailedSolve) {
+  // At the cone's edge, hold (0, 0, 0) meets u_x + u_z <= 0 but is not the projection of
+  // (0.1, 0, 0): the re-check says kInaccurate, and the fallback's exact answer is used.
+  CbfQpFilter filter(std::make_unique<SloppySolver>(), solvers::MakeQpSolver("analytic"));
+  const VisualLockingCbf cone = RightAngleCone();
+  const FilterResult r = filter.Filter(Request(cone, 5.0, {-1.0, 0.0, 1.0}, {0.1, 0.0, 0.0}));
+  EXPECT_EQ(r.status, FilterStatus::kFallback) << r.message;
+  EXPECT_TRUE(r.fallback_used);
+  EXPECT_THAT(r.message, HasSubstr("sloppy: sloppy reported solved, but the optimality re-check"));
+  EXPECT_NEAR((r.u - Eigen::Vector3d(0.05, 0.0, -0.05)).norm(), 0.0, 1e-12);
+}
+
 TEST(CbfQpFilter, AFailedBackendFallsBackWhenOneIsGiven) {
   CbfQpFilter filter(std::make_unique<FailingSolver>(), solvers::MakeQpSolver("analytic"));
   const VisualLockingCbf cone = RightAngleCone();
@@ -143,6 +208,107 @@ TEST(CbfQpFilter, AFailedBackendFallsBackWhenOneIsGiven) {
   EXPECT_EQ(r.solver_id, "analytic");
   EXPECT_NEAR((r.u - Eigen::Vector3d(0.05, 0.0, -0.05)).norm(), 0.0, 1e-12);
   EXPECT_THAT(r.message, HasSubstr("used analytic"));
+}
+
+// Plug-ins that break the base class's promise in the ways it must catch.
+class LyingFilter final : public SafetyFilter {
+ public:
+  enum class Lie { kPassesTheNominal, kRelaxesBelowTheSup, kLooseTolerance, kHonest };
+  explicit LyingFilter(Lie lie) : lie_(lie) {}
+  std::string_view name() const override { return "lying"; }
+
+ private:
+  void DoFilter(const FilterRequest& request, FilterResult* result) override {
+    result->row_tolerance = 1e-7;
+    const Eigen::Vector3d clipped = request.u_nom.cwiseMax(request.u_lo).cwiseMin(request.u_hi);
+    switch (lie_) {
+      case Lie::kPassesTheNominal:  // the unfiltered command, marked filtered
+        result->u = clipped;
+        result->status = FilterStatus::kFiltered;
+        return;
+      case Lie::kRelaxesBelowTheSup:  // "relaxed" a row that the box could meet
+        result->rows[0].enforced_bound = -1e9;
+        result->u = clipped;
+        result->status = FilterStatus::kRelaxed;
+        return;
+      case Lie::kLooseTolerance:  // a tolerance that would excuse anything
+        result->row_tolerance = 10.0;
+        result->u = clipped;
+        result->status = FilterStatus::kFiltered;
+        return;
+      case Lie::kHonest:  // the answer of AtTheConeEdge..., computed by hand
+        result->u = Eigen::Vector3d(0.05, 0.0, -0.05);
+        result->status = FilterStatus::kFiltered;
+        return;
+    }
+  }
+
+  Lie lie_;
+};
+
+TEST(SafetyFilter, APlugInThatBreaksItsRowsIsRejectedAndHolds) {
+  // GIVEN the cone's edge, where u_nom = (0.1, 0, 0) breaks u_x + u_z <= 0
+  const VisualLockingCbf cone = RightAngleCone();
+  const FilterRequest request = Request(cone, 5.0, {-1.0, 0.0, 1.0}, {0.1, 0.0, 0.0});
+  struct Case {
+    LyingFilter::Lie lie;
+    const char* message;
+  };
+  for (const Case& c : {Case{LyingFilter::Lie::kPassesTheNominal, "row 0: row . u = -0.05 < enforced bound"},
+                        Case{LyingFilter::Lie::kRelaxesBelowTheSup, "row 0: enforced bound -1e+09 is below"},
+                        Case{LyingFilter::Lie::kLooseTolerance, "reported row_tolerance = 10"}}) {
+    // WHEN a plug-in returns a command that breaks its row, marked as enforcing it
+    LyingFilter filter(c.lie);
+    const FilterResult r = filter.Filter(request);
+    // THEN the base class holds instead, says why, and counts it
+    EXPECT_EQ(r.status, FilterStatus::kRejected) << r.message;
+    EXPECT_EQ(r.u, Eigen::Vector3d::Zero());
+    EXPECT_THAT(r.message, HasSubstr(c.message));
+    EXPECT_THAT(r.message, HasSubstr("filter 'lying' returned u = [0.1, 0, 0] marked"));
+    EXPECT_EQ(filter.rejected_count(), 1);
+    EXPECT_EQ(r.rows[0].enforced_bound, r.rows[0].bound);
+    EXPECT_EQ(r.margin, 0.0);  // hold keeps h: -0.5 * 0 - 0.5 * 0 - 0
+  }
+  LyingFilter honest(LyingFilter::Lie::kHonest);
+  const FilterResult r = honest.Filter(request);
+  EXPECT_EQ(r.status, FilterStatus::kFiltered) << r.message;
+  EXPECT_EQ(honest.rejected_count(), 0);
+  EXPECT_EQ(ToString(FilterStatus::kRejected), "rejected");
+}
+
+TEST(SafetyFilter, ChecksEveryRowOfAMultiRowRequest) {
+  // The barrier's row is met by u_nom but an extra row, -u_y >= 0 (u_y <= 0), is not: the
+  // nominal command marked filtered is rejected on row 1.
+  const VisualLockingCbf cone = RightAngleCone();
+  FilterRequest request = Request(cone, 5.0, {-1.0, 0.0, 1.0}, {-0.1, 0.05, 0.0});
+  request.extra_rows.push_back({Eigen::Vector3d(0.0, -1.0, 0.0), 0.0});
+  LyingFilter filter(LyingFilter::Lie::kPassesTheNominal);
+  const FilterResult r = filter.Filter(request);
+  EXPECT_EQ(r.status, FilterStatus::kRejected);
+  EXPECT_THAT(r.message, HasSubstr("row 1: row . u = -0.05 < enforced bound 0"));
+}
+
+TEST(SafetyFilter, RowsWithoutABarrierAreFilteredToo) {
+  // No barrier, one wall u_x <= 0.02 as an extra row: h stays 0, row 0 is the wall.
+  CbfQpFilter filter(solvers::MakeQpSolver("analytic"));
+  FilterRequest request;
+  request.u_nom = Eigen::Vector3d(0.1, 0.0, 0.0);
+  request.extra_rows.push_back({Eigen::Vector3d(-1.0, 0.0, 0.0), -0.02});
+  const FilterResult r = filter.Filter(request);
+  ASSERT_EQ(r.status, FilterStatus::kFiltered) << r.message;
+  EXPECT_NEAR(r.u.x(), 0.02, 1e-15);
+  EXPECT_EQ(r.h, 0.0);
+  EXPECT_EQ(r.bound, -0.02);
+}
+
+TEST(FilterRows, HoldsAtMostKMaxFilterRows) {
+  FilterRows<CbfRow> rows;
+  for (int i = 0; i < kMaxFilterRows; ++i) EXPECT_TRUE(rows.push_back({}));
+  EXPECT_TRUE(rows.full());
+  EXPECT_FALSE(rows.push_back({}));
+  EXPECT_EQ(rows.size(), kMaxFilterRows);
+  rows.clear();
+  EXPECT_TRUE(rows.empty());
 }
 
 // A barrier the filter has never heard of: stay on the near side of the wall x = 1 (in the
@@ -200,8 +366,15 @@ TEST(SafetyFilter, BadInputGivesTheHoldCommandAndSaysWhy) {
   r.u_lo.y() = 0.2;
   cases.push_back({r, FilterStatus::kInvalidInput, "u_lo[1] = 0.2 > u_hi[1] = 0.1"});
   r.u_lo.y() = -0.1;
+  r.extra_rows.push_back({Eigen::Vector3d(NAN, 0.0, 0.0), 0.0});
+  cases.push_back({r, FilterStatus::kInvalidInput, "extra row 0: [nan, 0, 0] . u >= 0 is not finite"});
+  r.extra_rows.clear();
+  for (int i = 0; i < kMaxFilterRows; ++i) r.extra_rows.push_back({Eigen::Vector3d::UnitX(), -1.0});
+  cases.push_back({r, FilterStatus::kInvalidInput,
+                   "the barrier's row and 16 extra rows exceed kMaxFilterRows = 16"});
+  r.extra_rows.clear();
   r.barrier = nullptr;
-  cases.push_back({r, FilterStatus::kInvalidInput, "no barrier function given"});
+  cases.push_back({r, FilterStatus::kInvalidInput, "no barrier function given (and no extra rows)"});
   const NanBarrier nan_barrier;
   r.barrier = &nan_barrier;
   cases.push_back({r, FilterStatus::kInvalidInput, "barrier 'nan' gave h = nan"});

@@ -1,7 +1,9 @@
-# Tests of cbfnav_solvers: known answers, seeded properties (KKT, agreement with analytic),
-# bad input, registry and options. One binary; every backend runs through the same tests.
+# Tests of cbfnav_solvers: known answers, seeded properties (KKT, agreement with analytic and
+# with exhaustive enumeration), Solve()'s re-checks and time limits, bad input, registry and
+# options. One binary; every backend runs through the same tests.
 cbfnav_add_test(solvers_test
   SOURCES
+    active_set_reference.cc
     analytic_qp_solver_test.cc
     backend_configs.cc
     bad_input_test.cc
@@ -9,6 +11,10 @@ cbfnav_add_test(solvers_test
     known_answers.cc
     property_test.cc
     qp_test_support.cc
+    rechecks_test.cc
     registry_options_test.cc
   LIBS cbfnav::solvers
   LABELS solvers)
+if(CBFNAV_SANITIZE)
+  target_compile_definitions(solvers_test PRIVATE CBFNAV_SANITIZED_BUILD)
+endif()

@@ -1,8 +1,11 @@
-// What only the analytic backend promises: exactness in closed form for any n with m <= 1,
-// enumeration for small m > 1, and a clear kUnsupported beyond it.
+// What only the analytic backend promises: exactness for any n, in closed form for m <= 1 and by
+// the dual active-set method for m > 1, on degenerate problems too, checked against exhaustive
+// active-set enumeration (an oracle that shares no code with it) and an independent KKT test.
 
 #include <random>
+#include <sstream>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "cbfnav/solvers/analytic_qp_solver.h"
@@ -10,6 +13,8 @@
 
 namespace cbfnav::solvers::testing {
 namespace {
+
+using ::testing::HasSubstr;
 
 // n variables in [-1, 1], m rows tight at a random point of the box, u_nom far outside.
 QpProblem WideProblem(int n, int m, std::mt19937_64* rng) {
@@ -29,6 +34,15 @@ QpProblem WideProblem(int n, int m, std::mt19937_64* rng) {
   return p;
 }
 
+std::string Describe(const QpProblem& p) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "u_nom = " << p.u_nom.transpose() << "\nA =\n"
+      << p.A << "\nb = " << p.b.transpose() << "\nlo = " << p.lo.transpose()
+      << "\nhi = " << p.hi.transpose();
+  return out.str();
+}
+
 TEST(AnalyticQpSolver, OneRowIsClosedFormForManyVariables) {
   std::mt19937_64 rng(5);
   AnalyticQpSolver solver;
@@ -36,47 +50,177 @@ TEST(AnalyticQpSolver, OneRowIsClosedFormForManyVariables) {
     const QpProblem problem = WideProblem(12, 1, &rng);
     const QpResult result = solver.Solve(problem);
     ASSERT_EQ(result.status, QpStatus::kSolved) << result.message;
-    EXPECT_EQ(result.iterations, 0);  // no enumeration
+    EXPECT_EQ(result.iterations, 0);  // no active-set steps
     EXPECT_EQ(CheckKkt(problem, result.u), "") << "trial " << trial;
   }
 }
 
-TEST(AnalyticQpSolver, EnumeratesSmallMultiRowProblems) {
-  std::mt19937_64 rng(6);
+TEST(AnalyticQpSolver, SeveralRowsMatchExhaustiveEnumeration) {
+  // GIVEN degenerate multi-row problems (rows at their sup, duplicates, dependent rows, zero
+  // rows, fixed coordinates, joint infeasibility) WHEN solved by the dual active-set method and by
+  // enumerating all 3^n 2^m active sets THEN both agree on feasibility and on u within 1e-9.
+  std::mt19937_64 rng(13);
   AnalyticQpSolver solver;
-  const QpProblem problem = WideProblem(8, 2, &rng);  // 3^8 * 2^2 = 26244 candidates
-  const QpResult result = solver.Solve(problem);
-  ASSERT_EQ(result.status, QpStatus::kSolved) << result.message;
-  EXPECT_GT(result.iterations, 0);  // candidates examined
-  EXPECT_EQ(CheckKkt(problem, result.u), "");
+  int solved = 0;
+  int infeasible = 0;
+  int stepped = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const QpProblem problem = RandomDegenerateProblem(&rng);
+    Eigen::VectorXd expected;
+    const QpStatus expected_status = SolveByEnumeration(problem, &expected);
+    const QpResult result = solver.Solve(problem);
+    ASSERT_EQ(result.status, expected_status)
+        << "trial " << trial << ": " << result.message << "\n" << Describe(problem);
+    if (expected_status != QpStatus::kSolved) {
+      ++infeasible;
+      continue;
+    }
+    ++solved;
+    stepped += result.iterations > 0;
+    ASSERT_LE((result.u - expected).cwiseAbs().maxCoeff(), 1e-9)
+        << "trial " << trial << ": u = " << result.u.transpose()
+        << ", enumeration: " << expected.transpose() << "\n" << Describe(problem);
+    EXPECT_EQ(CheckKkt(problem, result.u), "") << "trial " << trial;
+  }
+  // The mix the generator promises, so that neither branch is vacuous.
+  EXPECT_GT(solved, 5000);
+  EXPECT_GT(infeasible, 2000);
+  EXPECT_GT(stepped, 2500);
+  RecordProperty("solved", solved);
+  RecordProperty("infeasible", infeasible);
 }
 
-TEST(AnalyticQpSolver, AnswersUnsupportedBeyondTheEnumerationLimit) {
-  std::mt19937_64 rng(7);
-  const QpProblem problem = WideProblem(10, 2, &rng);  // 3^10 * 2^2 = 236196 > 100000
+TEST(AnalyticQpSolver, FilterShapedRowsMatchExhaustiveEnumeration) {
+  std::mt19937_64 rng(14);
   AnalyticQpSolver solver;
-  const QpResult result = solver.Solve(problem);
-  EXPECT_EQ(result.status, QpStatus::kUnsupported);
-  EXPECT_NE(result.message.find("max_active_sets = 100000"), std::string::npos) << result.message;
+  for (int trial = 0; trial < 5000; ++trial) {
+    QpProblem problem = RandomMultiRowProblem(&rng);
+    if (problem.num_rows() > 6) continue;  // 3^3 2^9 candidates would make this slow
+    Eigen::VectorXd expected;
+    ASSERT_EQ(SolveByEnumeration(problem, &expected), QpStatus::kSolved) << Describe(problem);
+    const QpResult result = solver.Solve(problem);
+    ASSERT_EQ(result.status, QpStatus::kSolved) << result.message << "\n" << Describe(problem);
+    ASSERT_LE((result.u - expected).cwiseAbs().maxCoeff(), 1e-9) << Describe(problem);
+  }
+}
 
+// Hand-checked degenerate cases, each on the box [-1, 1]^2 unless said otherwise.
+QpProblem Square(const Eigen::Vector2d& u_nom, const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
+  return MakeProblem(u_nom, A, b, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+}
+
+Eigen::MatrixXd Rows(std::initializer_list<std::initializer_list<double>> rows) {
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), 2);
+  int i = 0;
+  for (const auto& row : rows) {
+    int j = 0;
+    for (double x : row) a(i, j++) = x;
+    ++i;
+  }
+  return a;
+}
+
+Eigen::VectorXd Values(std::initializer_list<double> values) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
+  int i = 0;
+  for (double x : values) v[i++] = x;
+  return v;
+}
+
+TEST(AnalyticQpSolver, DuplicateRowsTakeTheTighterBound) {
+  // x >= 0.5 twice, then x >= 0.8 (the same normal): the projection of 0 is (0.8, 0).
+  const QpProblem p = Square({0, 0}, Rows({{1, 0}, {1, 0}, {2, 0}}), Values({0.5, 0.5, 1.6}));
+  const QpResult r = AnalyticQpSolver().Solve(p);
+  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
+  EXPECT_NEAR(r.u[0], 0.8, 1e-15);
+  EXPECT_NEAR(r.u[1], 0.0, 1e-15);
+}
+
+TEST(AnalyticQpSolver, ADependentRowThatIsImpliedChangesNothing) {
+  // x >= 0.5, y >= 0.5 and their sum x + y >= 1: the corner (0.5, 0.5), where all three are
+  // active but only two normals are independent.
+  const QpProblem p = Square({0, 0}, Rows({{1, 0}, {0, 1}, {1, 1}}), Values({0.5, 0.5, 1.0}));
+  const QpResult r = AnalyticQpSolver().Solve(p);
+  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
+  EXPECT_NEAR(r.u[0], 0.5, 1e-15);
+  EXPECT_NEAR(r.u[1], 0.5, 1e-15);
+  EXPECT_EQ(CheckKkt(p, r.u), "");
+}
+
+TEST(AnalyticQpSolver, RowsThatContradictADependentRowAreInfeasible) {
+  // x >= 0.5, y >= 0.5, but -x - y >= -0.9: each row alone holds somewhere in the box; together
+  // they ask x + y >= 1 and x + y <= 0.9 (Farkas: the third normal is -1 times the others).
+  const QpProblem p = Square({0, 0}, Rows({{1, 0}, {0, 1}, {-1, -1}}), Values({0.5, 0.5, -0.9}));
+  const QpResult r = AnalyticQpSolver().Solve(p);
+  EXPECT_EQ(r.status, QpStatus::kInfeasible);
+  EXPECT_EQ(r.message, "no u in the box satisfies A u >= b");
+}
+
+TEST(AnalyticQpSolver, ARowAtItsSupPinsTheFaceItForces) {
+  // x + y >= 2 at the sup over [-1, 1]^2 leaves only the corner (1, 1); a second row that is
+  // slack there does not change it.
+  const QpProblem p = Square({-0.3, 0.2}, Rows({{1, 1}, {1, -1}}), Values({2.0, -5.0}));
+  const QpResult r = AnalyticQpSolver().Solve(p);
+  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
+  EXPECT_EQ(r.u[0], 1.0);
+  EXPECT_EQ(r.u[1], 1.0);
+}
+
+TEST(AnalyticQpSolver, ZeroRowsHoldOrFailOnTheirBound) {
+  // 0 . u >= 0 always holds: the answer is that of the other row (x >= 0.4). 0 . u >= 0.1 never.
+  QpProblem p = Square({0, 0.3}, Rows({{0, 0}, {1, 0}}), Values({0.0, 0.4}));
+  QpResult r = AnalyticQpSolver().Solve(p);
+  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
+  EXPECT_NEAR(r.u[0], 0.4, 1e-15);
+  EXPECT_NEAR(r.u[1], 0.3, 1e-15);
+  p.b[0] = 0.1;
+  EXPECT_EQ(AnalyticQpSolver().Solve(p).status, QpStatus::kInfeasible);
+}
+
+TEST(AnalyticQpSolver, FixedCoordinatesStayFixed) {
+  // y fixed at 0.25 (lo = hi); x + y >= 1 then needs x = 0.75.
+  QpProblem p = Square({0, 0}, Rows({{1, 1}, {1, -1}}), Values({1.0, -2.0}));
+  p.lo[1] = p.hi[1] = 0.25;
+  const QpResult r = AnalyticQpSolver().Solve(p);
+  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
+  EXPECT_NEAR(r.u[0], 0.75, 1e-15);
+  EXPECT_EQ(r.u[1], 0.25);
+}
+
+TEST(AnalyticQpSolver, ManyVariablesAndRowsUseTheDynamicWorkspace) {
+  std::mt19937_64 rng(6);
+  AnalyticQpSolver solver;
+  for (int trial = 0; trial < 100; ++trial) {
+    const QpProblem problem = WideProblem(10, 6, &rng);
+    const QpResult result = solver.Solve(problem);
+    ASSERT_EQ(result.status, QpStatus::kSolved) << result.message;
+    EXPECT_GT(result.iterations, 0);  // active-set steps
+    EXPECT_EQ(CheckKkt(problem, result.u), "") << "trial " << trial;
+  }
+}
+
+TEST(AnalyticQpSolver, MaxStepsEndsASolveThatNeedsMore) {
+  std::mt19937_64 rng(7);
+  const QpProblem problem = WideProblem(6, 4, &rng);
   AnalyticQpSolver::Options options;
-  options.max_active_sets = 300000;
-  AnalyticQpSolver patient(options);
-  const QpResult solved = patient.Solve(problem);
-  ASSERT_EQ(solved.status, QpStatus::kSolved) << solved.message;
-  EXPECT_EQ(CheckKkt(problem, solved.u), "");
+  options.max_steps = 1;
+  const QpResult result = AnalyticQpSolver(options).Solve(problem);
+  EXPECT_EQ(result.status, QpStatus::kSolverError);
+  EXPECT_THAT(result.message, HasSubstr("max_steps = 1"));
+  ASSERT_EQ(AnalyticQpSolver().Solve(problem).status, QpStatus::kSolved);
 }
 
 TEST(AnalyticQpSolver, SolveValidatedIsWhatSolveWraps) {
   std::mt19937_64 rng(8);
   AnalyticQpSolver solver;
-  for (int trial = 0; trial < 200; ++trial) {
-    // Paper-shaped (the closed form) and general (m > 1: the enumeration).
-    const QpProblem problem =
-        trial % 2 == 0 ? RandomPaperProblem(&rng) : RandomGeneralProblem(&rng);
+  for (int trial = 0; trial < 300; ++trial) {
+    // Paper-shaped (the closed form) and multi-row (the dual active-set method).
+    const QpProblem problem = trial % 3 == 0   ? RandomPaperProblem(&rng)
+                              : trial % 3 == 1 ? RandomGeneralProblem(&rng)
+                                               : RandomMultiRowProblem(&rng);
     const QpResult wrapped = solver.Solve(problem);
     Eigen::VectorXd u(problem.num_vars());
-    const QpStatus status = solver.SolveValidated(problem, &u);  // no candidate count asked
+    const QpStatus status = solver.SolveValidated(problem, &u);  // no step count asked
     ASSERT_EQ(status, wrapped.status);
     if (status == QpStatus::kSolved) {
       EXPECT_LE((u - wrapped.u).cwiseAbs().maxCoeff(), 1e-15);
@@ -94,6 +238,10 @@ TEST(AnalyticQpSolver, InfeasibleMessageSaysWhy) {
   const QpResult result = AnalyticQpSolver().Solve(p);
   EXPECT_EQ(result.status, QpStatus::kInfeasible);
   EXPECT_EQ(result.message, "no u in the box satisfies A u >= b");
+}
+
+TEST(AnalyticQpSolver, IsExactSoItsOptimalityIsNotReChecked) {
+  EXPECT_FALSE(AnalyticQpSolver().optimality_tolerance().has_value());
 }
 
 }  // namespace

@@ -18,9 +18,14 @@ struct BackendConfig {
   bool handles_multiple_rows = true;
   /// Whether it reports kInfeasible for rows that are only jointly infeasible (NLopt cannot).
   bool certifies_joint_infeasibility = true;
+  /// Whether it solves a row at exactly its sup over the box (a feasible set without interior)
+  /// without help; NLopt's SLSQP and AUGLAG may fail there (never with a wrong answer), which is
+  /// why CbfQpFilter pins such rows' coordinates before any backend sees them.
+  bool solves_without_interior = true;
 };
 
-/// Every registered backend with its default options, from KnownQpSolverIds().
+/// Every registered backend with its default options (but a generous wall-time limit), from
+/// KnownQpSolverIds().
 std::vector<BackendConfig> DefaultBackends();
 
 /// NLopt with its other algorithms (the default, LD_SLSQP, is in DefaultBackends()).

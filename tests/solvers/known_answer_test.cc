@@ -38,6 +38,12 @@ TEST_P(KnownAnswerTest, MatchesTheHandDerivedOptimum) {
     EXPECT_FALSE(result.message.empty());
     return;
   }
+  if (known.without_interior && !config.solves_without_interior &&
+      result.status != QpStatus::kSolved) {
+    // Allowed to decline (CbfQpFilter pins such rows first), with a reason, never to be wrong.
+    EXPECT_FALSE(result.message.empty());
+    return;
+  }
   ASSERT_EQ(result.status, QpStatus::kSolved) << ToString(result.status) << ": " << result.message;
   EXPECT_LE((result.u - known.u).cwiseAbs().maxCoeff(), config.tolerance)
       << "u = " << result.u.transpose() << ", expected " << known.u.transpose();

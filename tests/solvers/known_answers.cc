@@ -35,6 +35,12 @@ KnownAnswer Solved(std::string name, QpProblem problem, Eigen::VectorXd u) {
   return {std::move(name), std::move(problem), QpStatus::kSolved, std::move(u)};
 }
 
+KnownAnswer WithoutInterior(std::string name, QpProblem problem, Eigen::VectorXd u) {
+  KnownAnswer known = Solved(std::move(name), std::move(problem), std::move(u));
+  known.without_interior = true;
+  return known;
+}
+
 KnownAnswer Infeasible(std::string name, QpProblem problem, bool single_row_certificate) {
   return {std::move(name), std::move(problem), QpStatus::kInfeasible, Eigen::VectorXd(),
           single_row_certificate};
@@ -81,14 +87,14 @@ std::vector<KnownAnswer> Build() {
 
   // The filter's relaxed bound: b = sup over the box = 0.1 + 0.1 = 0.2 leaves only the face
   // u_x = 0.1, u_y = -0.1; u_z is free there and keeps its nominal 0.03.
-  cases.push_back(Solved("relaxed_bound_at_box_sup",
+  cases.push_back(WithoutInterior("relaxed_bound_at_box_sup",
                          Problem(V({0.05, -0.02, 0.03}), Rows(3, {{1, -1, 0}}), V({0.2}), kBox),
                          V({0.1, -0.1, 0.03})));
 
   // Same with coefficients whose sup 0.5 * 0.1 + 0.25 * 0.1 = 0.075 need not round to the
   // literal 0.075: the face u_x = 0.1, u_y = -0.1 with u_z = -0.04 free.
   cases.push_back(
-      Solved("relaxed_bound_rounded",
+      WithoutInterior("relaxed_bound_rounded",
              Problem(V({0.3, 0.2, -0.04}), Rows(3, {{0.5, -0.25, 0}}), V({0.075}), kBox),
              V({0.1, -0.1, -0.04})));
 

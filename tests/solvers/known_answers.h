@@ -20,6 +20,8 @@ struct KnownAnswer {
   /// For kInfeasible: whether a single row is unreachable over the box (a certificate every
   /// backend checks), rather than the rows being only jointly infeasible.
   bool single_row_certificate = false;
+  /// A row at exactly its sup over the box: the feasible set has no interior.
+  bool without_interior = false;
 };
 
 const std::vector<KnownAnswer>& KnownAnswers();

@@ -1,6 +1,9 @@
 // Seeded random problems: every backend's answer is a KKT point (checked independently, in
-// qp_test_support.cc) and agrees with analytic's within 1e-6.
+// qp_test_support.cc) and agrees with analytic's within 1e-6: paper-shaped (m = 1), general
+// (n <= 5, m <= 3) and multi-row on the filter's n = 3 (m = 2..9).
 
+#include <algorithm>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -17,16 +20,28 @@ namespace {
 
 constexpr double kAgreement = 1e-6;
 
-// Ipopt takes about 2 ms per solve here, so it sees fewer problems to keep the binary fast.
+// Ipopt takes about 2 ms per solve here, so it sees fewer one-row problems to keep the binary
+// fast. The multi-row agreement (issue 13) is on 10,000 problems for every backend, but for
+// Ipopt in the sanitizer build (its allocator makes MUMPS' megabytes per solve slow), where the
+// first 2,000 of the same sequence are checked.
 int PaperProblemCount(const std::string& id) { return id == "ipopt" ? 1000 : 10000; }
 int GeneralProblemCount(const std::string& id) { return id == "ipopt" ? 500 : 10000; }
+int MultiRowProblemCount(const std::string& id) {
+#ifdef CBFNAV_SANITIZED_BUILD
+  if (id == "ipopt") return 2000;
+#endif
+  (void)id;
+  return 10000;
+}
 
 struct Tally {
   int solved = 0;
   int active = 0;   // clip(u_nom) broke the row, so the answer moved
   int relaxed = 0;  // b exactly at the box's sup
   int infeasible = 0;
+  int declined = 0;  // a row at its sup, which this backend may decline (solves_without_interior)
   int failures = 0;
+  double worst_gap = 0.0;
   std::ostringstream first_failures;
 
   void Fail(int index, const QpProblem& p, const std::string& what) {
@@ -41,7 +56,7 @@ struct Tally {
 class PropertyTest : public ::testing::TestWithParam<BackendConfig> {
  protected:
   // Solves `problem` with the backend under test and checks it against analytic and KKT.
-  void Check(int index, const QpProblem& problem, Tally* tally) {
+  void Check(int index, const QpProblem& problem, Tally* tally, bool without_interior = false) {
     const QpResult& expected = reference_.Solve(problem);
     solver_->Solve(problem, &result_);
     if (expected.status == QpStatus::kInfeasible) {
@@ -57,6 +72,10 @@ class PropertyTest : public ::testing::TestWithParam<BackendConfig> {
       return;
     }
     if (result_.status != QpStatus::kSolved) {
+      if (without_interior && !GetParam().solves_without_interior) {
+        ++tally->declined;
+        return;
+      }
       tally->Fail(index, problem, std::string(ToString(result_.status)) + ": " + result_.message);
       return;
     }
@@ -67,6 +86,7 @@ class PropertyTest : public ::testing::TestWithParam<BackendConfig> {
       tally->Fail(index, problem, "KKT: " + why);
     }
     const double gap = (result_.u - expected.u).cwiseAbs().maxCoeff();
+    tally->worst_gap = std::max(tally->worst_gap, gap);
     if (gap > kAgreement) {
       std::ostringstream what;
       what << "differs from analytic by " << gap << ": " << result_.u.transpose() << " vs "
@@ -91,10 +111,14 @@ TEST_P(PropertyTest, PaperShapedProblems) {
       const double a = problem.A(0, j);
       sup += a > 0.0 ? a * problem.hi[j] : a * problem.lo[j];
     }
-    tally.relaxed += problem.b[0] == sup;
-    Check(k, problem, &tally);
+    const bool relaxed = problem.b[0] == sup;
+    tally.relaxed += relaxed;
+    Check(k, problem, &tally, relaxed);
   }
   EXPECT_EQ(tally.failures, 0) << tally.first_failures.str();
+  // A backend that may decline a feasible set without interior declines rarely (SLSQP: ~3 % of
+  // them), and the filter never hands it one (it pins those rows first).
+  EXPECT_LE(tally.declined, tally.relaxed / 10);
   // The mix the generator promises, so that the checks above are not vacuous.
   EXPECT_GT(tally.active, count / 5);
   EXPECT_GT(tally.solved - tally.active, count / 10);
@@ -118,6 +142,28 @@ TEST_P(PropertyTest, GeneralProblems) {
   EXPECT_GT(tally.active, count / 3);
   EXPECT_GT(multi_row, count / 3);
   RecordProperty("problems", count);
+}
+
+TEST_P(PropertyTest, MultiRowProblems) {
+  // GIVEN 10,000 (see MultiRowProblemCount) feasible problems with n = 3 and m = 2..9 rows (duplicates, scaled duplicates
+  // and dependent rows among them) THEN every backend's answer is a KKT point and within 1e-6 of
+  // analytic's (the dual active-set method).
+  std::mt19937_64 rng(20240913);
+  const int count = MultiRowProblemCount(GetParam().id);
+  Tally tally;
+  int rows = 0;
+  for (int k = 0; k < count; ++k) {
+    const QpProblem problem = RandomMultiRowProblem(&rng);
+    rows += problem.num_rows();
+    Check(k, problem, &tally);
+  }
+  EXPECT_EQ(tally.failures, 0) << tally.first_failures.str();
+  EXPECT_EQ(tally.infeasible, 0);  // feasible by construction
+  EXPECT_GT(tally.active, count / 2);
+  EXPECT_GT(rows, 5 * count);
+  std::printf("%s: %d multi-row problems, worst difference from analytic %.3g\n",
+              GetParam().label.c_str(), count, tally.worst_gap);
+  RecordProperty("worst_difference", std::to_string(tally.worst_gap));
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryBackend, PropertyTest, ::testing::ValuesIn(DefaultBackends()),

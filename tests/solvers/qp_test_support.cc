@@ -9,6 +9,8 @@
 
 #include <Eigen/QR>
 
+#include "active_set_reference.h"
+
 namespace cbfnav::solvers::testing {
 namespace {
 
@@ -94,6 +96,8 @@ std::string CheckKkt(const QpProblem& p, const Eigen::VectorXd& u) {
   const int k = static_cast<int>(columns.size());
   if (k > 20) return "too many active constraints for the exhaustive check";
   double best_residual = std::numeric_limits<double>::infinity();
+  std::ostringstream complementarity;
+  complementarity.precision(17);
   for (unsigned support = 1; support < (1U << k); ++support) {
     const int size = std::popcount(support);
     if (size > n) continue;  // n-dimensional columns: larger supports are dependent
@@ -112,15 +116,20 @@ std::string CheckKkt(const QpProblem& p, const Eigen::VectorXd& u) {
     const double residual = (g * y - r).cwiseAbs().maxCoeff();
     best_residual = std::min(best_residual, residual);
     if (residual > tolerance) continue;
-    // Complementarity: every multiplier sits on a constraint with (almost) zero slack.
-    for (int q = 0; q < size; ++q) {
+    // Complementarity: every multiplier sits on a constraint with (almost) zero slack. Another
+    // support may still pass (a near-active row with a tiny normal needs a huge multiplier).
+    bool complementary = true;
+    for (int q = 0; q < size && complementary; ++q) {
       if (std::abs(y[q] * slacks[index[q]]) > tolerance) {
-        why << "complementarity: multiplier " << y[q] << " on slack " << slacks[index[q]];
-        return why.str();
+        complementarity.str("");
+        complementarity << "complementarity: multiplier " << y[q] << " on slack "
+                        << slacks[index[q]];
+        complementary = false;
       }
     }
-    return {};
+    if (complementary) return {};
   }
+  if (!complementarity.str().empty()) return complementarity.str();
   why << "no non-negative multipliers satisfy stationarity (best residual " << best_residual
       << ", tolerance " << tolerance << ", " << k << " active constraints)";
   return why.str();
@@ -172,6 +181,117 @@ QpProblem RandomGeneralProblem(std::mt19937_64* rng) {
     p.b[i] = p.A.row(i).dot(point) - (Chance(rng, 0.3) ? 0.0 : Uniform(rng, 0.0, 1.0));
   }
   return p;
+}
+
+QpProblem RandomMultiRowProblem(std::mt19937_64* rng) {
+  const int m = std::uniform_int_distribution<int>(2, 9)(*rng);
+  QpProblem p(3, m);
+  Eigen::Vector3d point;
+  for (int j = 0; j < 3; ++j) {
+    p.lo[j] = -0.1 * (Chance(rng, 0.8) ? 1.0 : Uniform(rng, 0.3, 1.5));
+    p.hi[j] = 0.1 * (Chance(rng, 0.8) ? 1.0 : Uniform(rng, 0.3, 1.5));
+    point[j] = Uniform(rng, p.lo[j], p.hi[j]);
+  }
+  Eigen::Vector3d direction(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
+  p.u_nom = direction.normalized() * Uniform(rng, 0.0, 1.5);
+  for (int i = 0; i < m; ++i) {
+    const double kind = Uniform(rng, 0.0, 1.0);
+    if (i >= 1 && kind < 0.05) {
+      p.A.row(i) = p.A.row(i - 1);  // a duplicate, sometimes with a slacker bound
+      p.b[i] = p.b[i - 1] - (Chance(rng, 0.5) ? 0.0 : Uniform(rng, 0.0, 0.05));
+      continue;
+    }
+    if (i >= 1 && kind < 0.10) {
+      const double scale = Uniform(rng, 0.1, 10.0);  // a scaled duplicate
+      p.A.row(i) = scale * p.A.row(i - 1);
+      p.b[i] = scale * p.b[i - 1];
+      continue;
+    }
+    if (i >= 2 && kind < 0.15) {  // a non-negative combination of the two rows before
+      const double alpha = Uniform(rng, 0.1, 2.0);
+      const double beta = Uniform(rng, 0.1, 2.0);
+      p.A.row(i) = alpha * p.A.row(i - 1) + beta * p.A.row(i - 2);
+      p.b[i] = alpha * p.b[i - 1] + beta * p.b[i - 2];
+      continue;
+    }
+    Eigen::Vector3d normal(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
+    if (normal.norm() < 1e-3) normal = Eigen::Vector3d::UnitZ();
+    for (int j = 0; j < 3; ++j) {
+      if (Chance(rng, 0.1)) normal[j] = 0.0;
+    }
+    if (normal.norm() == 0.0) normal = -Eigen::Vector3d::UnitZ();
+    p.A.row(i) = (normal.normalized() * std::pow(10.0, Uniform(rng, -2.0, 1.0))).transpose();
+    // Tight at the point, or slack by up to a fifth of the row's range over the box.
+    double inf = 0.0;
+    double sup = 0.0;
+    RowRange(p.A.row(i), p.lo, p.hi, &inf, &sup);
+    p.b[i] = p.A.row(i).dot(point) - (Chance(rng, 0.4) ? 0.0 : Uniform(rng, 0.0, 0.2) * (sup - inf));
+  }
+  return p;
+}
+
+QpProblem RandomDegenerateProblem(std::mt19937_64* rng) {
+  const int n = std::uniform_int_distribution<int>(1, 4)(*rng);
+  const int m = std::uniform_int_distribution<int>(2, 6)(*rng);
+  QpProblem p(n, m);
+  for (int j = 0; j < n; ++j) {
+    p.lo[j] = Uniform(rng, -1.0, 0.0);
+    p.hi[j] = Chance(rng, 0.1) ? p.lo[j] : Uniform(rng, 0.0, 1.0);  // sometimes fixed
+    p.u_nom[j] = Uniform(rng, -2.0, 2.0);
+  }
+  // Half the problems have halves as coefficients (sums round exactly, so "at the sup" is
+  // exactly at it), half real ones of very different sizes (their sup is rounded).
+  const bool exact = Chance(rng, 0.5);
+  const auto random_row = [&](int i) {
+    for (int j = 0; j < n; ++j) {
+      if (Chance(rng, 0.25)) {
+        p.A(i, j) = 0.0;
+      } else if (exact) {
+        p.A(i, j) = std::round(Uniform(rng, -4.0, 4.0)) / 2.0;
+      } else {
+        p.A(i, j) = Uniform(rng, -1.0, 1.0) * std::pow(10.0, Uniform(rng, -3.0, 1.0));
+      }
+    }
+  };
+  for (int i = 0; i < m; ++i) {
+    const double kind = Uniform(rng, 0.0, 1.0);
+    double inf = 0.0;
+    double sup = 0.0;
+    if (i >= 1 && kind < 0.15) {  // a duplicate with a tighter or equal bound
+      p.A.row(i) = p.A.row(i - 1);
+      RowRange(p.A.row(i), p.lo, p.hi, &inf, &sup);
+      p.b[i] = std::min(sup, p.b[i - 1] + (Chance(rng, 0.5) ? 0.0 : Uniform(rng, 0.0, 0.3)));
+      continue;
+    }
+    if (i >= 2 && kind < 0.25) {  // a combination of the two before, with the combined bound
+      p.A.row(i) = p.A.row(i - 1) + p.A.row(i - 2);
+      p.b[i] = p.b[i - 1] + p.b[i - 2];
+      continue;
+    }
+    if (kind < 0.32) {  // a zero row: 0 >= b
+      p.A.row(i).setZero();
+      p.b[i] = Chance(rng, 0.7) ? 0.0 : Uniform(rng, 0.01, 0.5);
+      continue;
+    }
+    random_row(i);
+    RowRange(p.A.row(i), p.lo, p.hi, &inf, &sup);
+    const double placement = Uniform(rng, 0.0, 1.0);
+    if (placement < 0.25) {
+      p.b[i] = sup;  // the row admits only a face of the box
+    } else if (placement < 0.30) {
+      p.b[i] = sup + Uniform(rng, 0.01, 0.5);  // infeasible on its own
+    } else {
+      p.b[i] = inf + (sup - inf) * Uniform(rng, 0.0, 1.0);  // jointly maybe infeasible
+    }
+  }
+  return p;
+}
+
+QpStatus SolveByEnumeration(const QpProblem& problem, Eigen::VectorXd* u) {
+  static ActiveSetReference reference;  // the tests are single-threaded
+  int candidates = 0;
+  u->resize(problem.num_vars());
+  return reference.Solve(problem, 1e-9, ActiveSetReference::kMaxCandidates, u, &candidates);
 }
 
 }  // namespace cbfnav::solvers::testing

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "cbfnav/solvers/qp_problem.h"
+#include "cbfnav/solvers/qp_result.h"
 
 namespace cbfnav::solvers::testing {
 
@@ -35,5 +36,21 @@ QpProblem RandomPaperProblem(std::mt19937_64* rng);
 /// General: n in [1, 5], m in [0, 3], random boxes, rows and bounds chosen so that a random
 /// point of the box is feasible (some rows tight there), u_nom anywhere.
 QpProblem RandomGeneralProblem(std::mt19937_64* rng);
+
+/// Several rows on the filter's n = 3: m in [2, 9], a box of +-0.1 m/s (sometimes uneven),
+/// |u_nom| up to 1.5 m/s, rows of very different lengths (1e-2 to 10) through a random point of
+/// the box, so every problem is feasible; some rows tight there, some slack, and now and then a
+/// duplicate row, a scaled duplicate or a row that is a combination of two others.
+QpProblem RandomMultiRowProblem(std::mt19937_64* rng);
+
+/// The degenerate cases an active-set method must get right, n in [1, 4], m in [2, 6]: rows at
+/// exactly their sup over the box, duplicate rows with other bounds, dependent rows, zero rows
+/// (b = 0 or b > 0), fixed coordinates (lo = hi), rows that are only jointly infeasible.
+/// Feasible or not: the exhaustive enumeration decides.
+QpProblem RandomDegenerateProblem(std::mt19937_64* rng);
+
+/// The exhaustive enumeration of active-set candidates (active_set_reference.h), an oracle that
+/// shares no code with the backends: kSolved (u set) or kInfeasible.
+QpStatus SolveByEnumeration(const QpProblem& problem, Eigen::VectorXd* u);
 
 }  // namespace cbfnav::solvers::testing

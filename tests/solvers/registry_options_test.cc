@@ -66,10 +66,10 @@ TEST_P(BadOptionTest, NamesTheKeyTheValueAndWhatIsExpected) {
 INSTANTIATE_TEST_SUITE_P(
     EveryBackend, BadOptionTest,
     ::testing::Values(
-        BadOption{"analytic", "max_active_sets", "many",
-                  "analytic option max_active_sets = 'many': expected an integer"},
-        BadOption{"analytic", "max_active_sets", "0",
-                  "analytic option max_active_sets = 0: expected an integer in [1, 10000000]"},
+        BadOption{"analytic", "max_steps", "many",
+                  "analytic option max_steps = 'many': expected an integer"},
+        BadOption{"analytic", "max_steps", "0",
+                  "analytic option max_steps = 0: expected an integer in [1, 1000000]"},
         BadOption{"analytic", "feasibility_tolerance", "0.5",
                   "analytic option feasibility_tolerance = 0.5: expected a value in [0, 1e-07]"},
         BadOption{"ipopt", "tolerance", "-1", "ipopt option tolerance = -1: expected > 0"},
@@ -88,7 +88,11 @@ INSTANTIATE_TEST_SUITE_P(
                   "nlopt option max_iterations = 0: expected an integer >= 1"},
         BadOption{"nlopt", "max_time_s", "nan",
                   "nlopt option max_time_s = 'nan': expected a "
-                  "finite number"}),
+                  "finite number"},
+        BadOption{"nlopt", "optimality_tolerance", "0",
+                  "nlopt option optimality_tolerance = 0: expected a value in [1e-12, 1]"},
+        BadOption{"ipopt", "optimality_tolerance", "2",
+                  "ipopt option optimality_tolerance = 2: expected a value in [1e-12, 1]"}),
     [](const ::testing::TestParamInfo<BadOption>& info) {
       return std::string(info.param.id) + "_" + info.param.key + "_" + std::to_string(info.index);
     });
@@ -101,7 +105,8 @@ TEST(BackendOptions, FromMapParsesEveryKey) {
                                                       {"constraint_tolerance", "1e-9"},
                                                       {"max_iterations", "50"},
                                                       {"max_time_s", "0.5"},
-                                                      {"warm_start", "true"}});
+                                                      {"warm_start", "true"},
+                                                      {"optimality_tolerance", "1e-4"}});
   EXPECT_EQ(nlopt.algorithm, "LD_MMA");
   EXPECT_EQ(nlopt.local_algorithm, "LD_SLSQP");
   EXPECT_EQ(nlopt.tolerance, 1e-8);
@@ -110,24 +115,27 @@ TEST(BackendOptions, FromMapParsesEveryKey) {
   EXPECT_EQ(nlopt.max_iterations, 50);
   EXPECT_EQ(nlopt.max_time_s, 0.5);
   EXPECT_TRUE(nlopt.warm_start);
+  EXPECT_EQ(nlopt.optimality_tolerance, 1e-4);
 
   const auto ipopt = IpoptQpSolver::Options::FromMap({{"tolerance", "1e-7"},
                                                       {"max_iterations", "30"},
                                                       {"max_time_s", "0.25"},
                                                       {"mu_strategy", "adaptive"},
                                                       {"mu_init", "0.1"},
-                                                      {"warm_start", "no"}});
+                                                      {"warm_start", "no"},
+                                                      {"optimality_tolerance", "1e-5"}});
   EXPECT_EQ(ipopt.tolerance, 1e-7);
   EXPECT_EQ(ipopt.max_iterations, 30);
   EXPECT_EQ(ipopt.max_time_s, 0.25);
   EXPECT_EQ(ipopt.mu_strategy, "adaptive");
   EXPECT_EQ(ipopt.mu_init, 0.1);
   EXPECT_FALSE(ipopt.warm_start);
+  EXPECT_EQ(ipopt.optimality_tolerance, 1e-5);
 
   const auto analytic = AnalyticQpSolver::Options::FromMap(
-      {{"feasibility_tolerance", "0"}, {"max_active_sets", "1000"}});
+      {{"feasibility_tolerance", "0"}, {"max_steps", "1000"}});
   EXPECT_EQ(analytic.feasibility_tolerance, 0.0);
-  EXPECT_EQ(analytic.max_active_sets, 1000);
+  EXPECT_EQ(analytic.max_steps, 1000);
 }
 
 TEST(BackendOptions, DefaultsAreValid) {
@@ -145,7 +153,7 @@ TEST(BackendOptions, ConstructorsRejectInvalidOptions) {
   ipopt.max_iterations = -3;
   EXPECT_THROW(IpoptQpSolver{ipopt}, std::invalid_argument);
   AnalyticQpSolver::Options analytic;
-  analytic.max_active_sets = -1;
+  analytic.max_steps = -1;
   EXPECT_THROW(AnalyticQpSolver{analytic}, std::invalid_argument);
 }
 

@@ -1,9 +1,11 @@
 #include "cbfnav/core/filters/safety_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
 #include "cbfnav/core/common/text.h"
+#include "cbfnav/solvers/qp_arithmetic.h"
 
 namespace cbfnav::core {
 namespace {
@@ -13,7 +15,13 @@ constexpr double kBoxTolerance = 1e-6;
 
 // Empty when the request can be filtered, otherwise what is wrong with it.
 std::string ValidateRequest(const FilterRequest& request) {
-  if (request.barrier == nullptr) return "no barrier function given";
+  if (request.barrier == nullptr && request.extra_rows.empty()) {
+    return "no barrier function given (and no extra rows)";
+  }
+  if (request.barrier != nullptr && request.extra_rows.full()) {
+    return "the barrier's row and " + std::to_string(request.extra_rows.size()) +
+           " extra rows exceed kMaxFilterRows = " + std::to_string(kMaxFilterRows);
+  }
   if (!(std::isfinite(request.alpha) && request.alpha >= 0.0)) {
     return "alpha = " + FormatNumber(request.alpha) + " must be finite and >= 0";
   }
@@ -29,7 +37,60 @@ std::string ValidateRequest(const FilterRequest& request) {
              " > u_hi[" + std::to_string(i) + "] = " + FormatNumber(request.u_hi[i]);
     }
   }
+  for (int i = 0; i < request.extra_rows.size(); ++i) {
+    const CbfRow& row = request.extra_rows[i];
+    if (!row.row.allFinite() || !std::isfinite(row.bound)) {
+      return "extra row " + std::to_string(i) + ": " + FormatVector(row.row) + " . u >= " +
+             FormatNumber(row.bound) + " is not finite";
+    }
+  }
   return {};
+}
+
+bool ClaimsToEnforceRows(FilterStatus status) {
+  return status == FilterStatus::kFiltered || status == FilterStatus::kRelaxed ||
+         status == FilterStatus::kFallback;
+}
+
+// Empty when the plug-in kept its word at u (already inside the box): every enforced bound is
+// met within its row_tolerance, and none was lowered except to relax a row to its sup over the
+// box (kRelaxed). Otherwise what it broke.
+std::string BrokenPromise(const FilterRequest& request, const FilterResult& result) {
+  const double tolerance = result.row_tolerance;
+  if (!(tolerance >= 0.0 && tolerance <= kMaxRowTolerance)) {
+    return "reported row_tolerance = " + FormatNumber(tolerance) + ", outside [0, " +
+           FormatNumber(kMaxRowTolerance) + "]";
+  }
+  for (int i = 0; i < result.rows.size(); ++i) {
+    const FilterRow& row = result.rows[i];
+    const double sup = solvers::RowSupremumOverBox(row.row, request.u_lo, request.u_hi);
+    const double lowest =
+        result.status == FilterStatus::kRelaxed ? std::min(row.bound, sup) : row.bound;
+    if (!(row.enforced_bound >= lowest - solvers::BoundAllowance(lowest, tolerance))) {
+      return "row " + std::to_string(i) + ": enforced bound " + FormatNumber(row.enforced_bound) +
+             " is below " + FormatNumber(lowest) + " (bound " + FormatNumber(row.bound) +
+             ", sup over the box " + FormatNumber(sup) + ")";
+    }
+    const double lhs = row.row.dot(result.u);
+    const double allowance = solvers::RowAllowance(row.row, row.enforced_bound, result.u, tolerance);
+    if (!(lhs >= row.enforced_bound - allowance)) {
+      return "row " + std::to_string(i) + ": row . u = " + FormatNumber(lhs) +
+             " < enforced bound " + FormatNumber(row.enforced_bound) + " (allowance " +
+             FormatNumber(allowance) + ")";
+    }
+  }
+  return {};
+}
+
+// Each row's margin at u, and the single-barrier view of row 0.
+void SetMargins(FilterResult* result) {
+  for (FilterRow& row : result->rows) row.margin = row.row.dot(result->u) - row.bound;
+  if (result->rows.empty()) return;
+  const FilterRow& first = result->rows[0];
+  result->constraint_row = first.row;
+  result->bound = first.bound;
+  result->enforced_bound = first.enforced_bound;
+  result->margin = first.margin;
 }
 
 }  // namespace
@@ -42,6 +103,7 @@ std::string_view ToString(FilterStatus status) {
     case FilterStatus::kHold: return "hold";
     case FilterStatus::kInvalidInput: return "invalid_input";
     case FilterStatus::kUnfiltered: return "unfiltered";
+    case FilterStatus::kRejected: return "rejected";
   }
   return "unknown";
 }
@@ -61,6 +123,8 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
   result->h = 0.0;
   result->constraint_row.setZero();
   result->bound = result->enforced_bound = result->margin = 0.0;
+  result->rows.clear();
+  result->row_tolerance = 0.0;
 
   const auto hold = [&](FilterStatus status, std::string why) {
     result->status = status;
@@ -69,7 +133,8 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
     result->u = request.u_lo.allFinite() && request.u_hi.allFinite()
                     ? HoldVelocity(request.u_lo, request.u_hi)
                     : Eigen::Vector3d::Zero();
-    result->margin = result->constraint_row.dot(result->u) - result->bound;
+    for (FilterRow& row : result->rows) row.enforced_bound = row.bound;
+    SetMargins(result);
     try {
       result->message = std::move(why);
     } catch (...) {  // out of memory for the message: the command matters, the text does not
@@ -80,16 +145,22 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
     if (std::string why = ValidateRequest(request); !why.empty()) {
       return hold(FilterStatus::kInvalidInput, std::move(why));
     }
-    const BarrierEvaluation eval = request.barrier->Evaluate(request.p);
-    if (!std::isfinite(eval.h) || !eval.dh_dp.allFinite()) {
-      return hold(FilterStatus::kInvalidInput,
-                  "barrier '" + std::string(request.barrier->name()) + "' gave h = " +
-                      FormatNumber(eval.h) + ", dh/dp = " + FormatVector(eval.dh_dp) + " at p = " +
-                      FormatVector(request.p));
+    if (request.barrier != nullptr) {
+      const BarrierEvaluation eval = request.barrier->Evaluate(request.p);
+      if (!std::isfinite(eval.h) || !eval.dh_dp.allFinite()) {
+        return hold(FilterStatus::kInvalidInput,
+                    "barrier '" + std::string(request.barrier->name()) + "' gave h = " +
+                        FormatNumber(eval.h) + ", dh/dp = " + FormatVector(eval.dh_dp) +
+                        " at p = " + FormatVector(request.p));
+      }
+      result->h = eval.h;
+      const double bound = -request.alpha * eval.h;
+      result->rows.push_back({request.barrier->kinematics_sign() * eval.dh_dp, bound, bound, 0.0});
     }
-    result->h = eval.h;
-    result->constraint_row = request.barrier->kinematics_sign() * eval.dh_dp;
-    result->bound = result->enforced_bound = -request.alpha * eval.h;
+    for (const CbfRow& extra : request.extra_rows) {
+      result->rows.push_back({extra.row, extra.bound, extra.bound, 0.0});
+    }
+    SetMargins(result);  // the single-barrier view of the request, for DoFilter
 
     DoFilter(request, result);
 
@@ -100,7 +171,16 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
                                            FormatVector(result->u) + " outside the box");
     }
     result->u = clipped;
-    result->margin = result->constraint_row.dot(result->u) - result->bound;
+    if (ClaimsToEnforceRows(result->status)) {
+      if (std::string why = BrokenPromise(request, *result); !why.empty()) {
+        ++rejected_count_;
+        return hold(FilterStatus::kRejected, "filter '" + std::string(name()) + "' returned u = " +
+                                                 FormatVector(result->u) + " marked " +
+                                                 std::string(ToString(result->status)) +
+                                                 ", but " + why + "; holding");
+      }
+    }
+    SetMargins(result);
   } catch (const std::exception& e) {
     hold(FilterStatus::kHold, std::string("filter '") + std::string(name()) + "' threw: " + e.what());
   } catch (...) {

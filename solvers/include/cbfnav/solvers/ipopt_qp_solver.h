@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -14,6 +15,14 @@ namespace cbfnav::solvers {
 /// solve; it prints nothing. Hessian and Jacobians are declared constant, and each solve starts
 /// from the previous solution and multipliers when warm_start is set (the first, and any solve
 /// after n or m changes, starts from clip(u_nom, lo, hi)).
+///
+/// Solve_Succeeded and Solved_To_Acceptable_Level are re-checked by Solve() for feasibility and
+/// optimality (the KKT test of kOptimalityTolerance, at the optimality_tolerance option): an early
+/// stop is reported kInaccurate. A feasible set without interior (a row at its sup over the box)
+/// is approached slowly by an interior point; CbfQpFilter pins such rows' coordinates first.
+///
+/// Heap allocation: every solve allocates (Ipopt's iterate vectors, and MUMPS' factorization,
+/// 0.8 to 2.1 MB each); not for a hard real-time loop. Not thread-safe (see the registry).
 class IpoptQpSolver final : public QpSolver {
  public:
   static constexpr std::string_view kId = "ipopt";
@@ -25,7 +34,10 @@ class IpoptQpSolver final : public QpSolver {
     double tolerance = 1e-12;
     /// Ipopt's iteration limit (max_iter).
     int max_iterations = 100;
-    /// Ipopt's limit on the CPU time of one solve, in seconds (max_cpu_time).
+    /// Wall-time limit of one solve, in seconds, checked at every Ipopt iteration
+    /// (intermediate_callback: Ipopt 3.11 has no wall-time option, and its max_cpu_time counts
+    /// the whole process's CPU time). Reaching it gives kIterationLimit. The same meaning as
+    /// nlopt's max_time_s.
     double max_time_s = 1.0;
     /// Ipopt's barrier update: "monotone" or "adaptive" (mu_strategy).
     std::string mu_strategy = "monotone";
@@ -33,6 +45,8 @@ class IpoptQpSolver final : public QpSolver {
     double mu_init = 1e-4;
     /// Start from the previous solution and multipliers (warm_start_init_point).
     bool warm_start = true;
+    /// The tolerance of Solve()'s KKT re-check of a converged answer (kOptimalityTolerance).
+    double optimality_tolerance = kOptimalityTolerance;
 
     bool IsValid(std::string* why) const;
     /// Keys: the field names above. Throws std::invalid_argument naming the key, the value and
@@ -46,6 +60,9 @@ class IpoptQpSolver final : public QpSolver {
   ~IpoptQpSolver() override;
 
   std::string_view id() const override { return kId; }
+  std::optional<double> optimality_tolerance() const override {
+    return options_.optimality_tolerance;
+  }
   const Options& options() const { return options_; }
 
  protected:

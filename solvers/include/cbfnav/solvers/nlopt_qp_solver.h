@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -15,15 +16,25 @@ namespace cbfnav::solvers {
 ///
 /// NLopt cannot certify infeasibility, so a row whose sup over the box is below b is reported
 /// kInfeasible before NLopt runs, and an answer that breaks rows only jointly infeasible fails
-/// Solve()'s re-check (kSolverError). Rows whose b equals their sup (the filter's relaxed
-/// bound, a feasible set without interior) have their forced coordinates pinned to the box
-/// first, on which SLSQP's subproblem would otherwise degenerate.
+/// Solve()'s re-check (kSolverError). A row whose b equals its sup over the box leaves a feasible
+/// set without interior, on which SLSQP's subproblem can degenerate (NLopt then fails:
+/// kSolverError, never a wrong answer); CbfQpFilter hands its backends such rows with the forced
+/// coordinates already pinned (lo_j = hi_j).
+///
+/// Every NLopt "converged" code (SUCCESS, XTOL_REACHED, FTOL_REACHED) is re-checked by Solve()
+/// for feasibility and optimality (the KKT test of kOptimalityTolerance, at the
+/// optimality_tolerance option): an early stop is reported kInaccurate.
 ///
 /// Algorithms (option `algorithm`, NLopt's names): LD_SLSQP, the default, is exact to about
 /// 1e-10 here; AUGLAG / LD_AUGLAG with local_algorithm LD_TNEWTON are as accurate but slower;
-/// LD_MMA and LD_CCSAQ converge slowly near the optimum (about 1e-5) and need a feasible start,
-/// which is built for m <= 1 only (kUnsupported for m > 1). Any other algorithm that accepts
-/// inequality constraints is allowed, with no accuracy promise (e.g. LN_COBYLA).
+/// LD_MMA and LD_CCSAQ converge slowly near the optimum (about 1e-5: give them a looser
+/// optimality_tolerance) and need a feasible start, which is built for m <= 1 only
+/// (kUnsupported for m > 1). Any other algorithm that accepts inequality constraints is allowed,
+/// with no accuracy promise (e.g. LN_COBYLA).
+///
+/// Heap allocation: every solve allocates (nlopt::opt::optimize copies the bounds and builds the
+/// algorithm's work arrays, ~4 blocks per solve for SLSQP; the optimality re-check sizes its
+/// workspace too). Not for a hard real-time loop; qp_backends_benchmark counts the blocks.
 class NloptQpSolver final : public QpSolver {
  public:
   static constexpr std::string_view kId = "nlopt";
@@ -42,10 +53,13 @@ class NloptQpSolver final : public QpSolver {
     double constraint_tolerance = 1e-10;
     /// Limit on objective evaluations (NLopt's maxeval).
     int max_iterations = 500;
-    /// Wall-time limit of one solve, in seconds (NLopt's maxtime).
+    /// Wall-time limit of one solve, in seconds (NLopt's maxtime, checked at each evaluation);
+    /// reaching it gives kIterationLimit. The same meaning as ipopt's max_time_s.
     double max_time_s = 0.1;
     /// Start from the previous solution (clipped into the box) instead of clip(u_nom, lo, hi).
     bool warm_start = false;
+    /// The tolerance of Solve()'s KKT re-check of a converged answer (kOptimalityTolerance).
+    double optimality_tolerance = kOptimalityTolerance;
 
     bool IsValid(std::string* why) const;
     /// Keys: the field names above. Throws std::invalid_argument naming the key, the value and
@@ -59,6 +73,9 @@ class NloptQpSolver final : public QpSolver {
   ~NloptQpSolver() override;
 
   std::string_view id() const override { return kId; }
+  std::optional<double> optimality_tolerance() const override {
+    return options_.optimality_tolerance;
+  }
   const Options& options() const { return options_; }
 
  protected:

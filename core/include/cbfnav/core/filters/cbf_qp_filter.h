@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "cbfnav/core/filters/safety_filter.h"
@@ -8,16 +9,26 @@
 
 namespace cbfnav::core {
 
-/// The CBF-QP filter of eq. (vcbf_quad) / (dcbf_quad) for the kinematics p' = s u:
+/// The CBF-QP filter of eq. (vcbf_quad) / (dcbf_quad) for the kinematics p' = s u, with every
+/// row of the request (the barrier's and the extra rows, m <= kMaxFilterRows):
 ///
-///   u* = argmin_{u in U} ||u - u_nom||^2   s.t.   s dh/dp . u >= -alpha h(p).
+///   u* = argmin_{u in U} ||u - u_nom||^2   s.t.   row_i . u >= bound_i  (row_0 = s dh/dp,
+///                                                                        bound_0 = -alpha h).
 ///
-/// Infeasibility is this filter's policy, not the backends': when even the best u in the box
-/// violates the condition (sup_U s dh/dp . u < -alpha h), the bound is lowered to that sup and the
-/// result flagged kRelaxed, so every backend solves a feasible problem whose answer is the point
-/// closest to u_nom among the least-violating ones. When the primary backend fails, the fallback
-/// backend (if any) is asked; when that fails too, the hold command is returned.
-/// No allocation per call once constructed.
+/// Relaxation is this filter's policy, not the backends': a row that even the best u in the box
+/// cannot meet (sup_U row_i . u < bound_i) is lowered to that sup and the result flagged
+/// kRelaxed, so the backend solves a problem whose answer is the point closest to u_nom among the
+/// least-violating ones. A row at its sup (relaxed, or within 1e-12 of it) admits only the face
+/// of the box where every coordinate it involves sits at the bound it points to; the filter pins
+/// those coordinates (lo_j = hi_j) before any backend sees the problem, since an iterative
+/// backend degenerates on a feasible set without interior. Rows that hold one by one but not
+/// together are not relaxed further: the backend reports them infeasible.
+///
+/// Failure policy: kInfeasible, kIterationLimit, kInaccurate (a converged answer that fails the
+/// KKT re-check), kSolverError or any other status but kSolved is a failed solve. Then the
+/// fallback backend (if any) is asked, and when that fails too, the hold command is returned.
+/// No allocation per call once constructed (with the analytic backend; Ipopt and NLopt allocate
+/// inside every solve, see their headers).
 class CbfQpFilter final : public SafetyFilter {
  public:
   /// Throws std::invalid_argument when `solver` is null.
@@ -31,16 +42,13 @@ class CbfQpFilter final : public SafetyFilter {
 
  private:
   void DoFilter(const FilterRequest& request, FilterResult* result) override;
-  bool SolveWith(solvers::QpSolver& solver, FilterResult* result);
+  bool SolveWith(solvers::QpSolver& solver, const solvers::QpProblem& problem,
+                 FilterResult* result);
 
   std::unique_ptr<solvers::QpSolver> solver_;
   std::unique_ptr<solvers::QpSolver> fallback_;
-  solvers::QpProblem problem_{3, 1};
+  std::array<solvers::QpProblem, kMaxFilterRows + 1> problems_;  // problems_[m]: n = 3, m rows
   solvers::QpResult qp_result_;
 };
-
-/// The supremum of row . u over the box [lo, hi]: what the best admissible u achieves.
-double SupOverBox(const Eigen::Vector3d& row, const Eigen::Vector3d& lo,
-                  const Eigen::Vector3d& hi);
 
 }  // namespace cbfnav::core

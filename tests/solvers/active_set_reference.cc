@@ -1,12 +1,12 @@
-#include "active_set_enumerator.h"
+#include "active_set_reference.h"
 
 #include <bit>
 #include <cmath>
 #include <limits>
 
-#include "qp_feasibility.h"
+#include "cbfnav/solvers/qp_arithmetic.h"
 
-namespace cbfnav::solvers::internal {
+namespace cbfnav::solvers::testing {
 namespace {
 
 enum class VarState { kFree = 0, kAtLo = 1, kAtHi = 2 };
@@ -42,7 +42,7 @@ bool SatisfiesRows(const QpProblem& problem, const Vector& u, double tolerance) 
 
 }  // namespace
 
-QpStatus ActiveSetEnumerator::Solve(const QpProblem& problem, double feasibility_tolerance,
+QpStatus ActiveSetReference::Solve(const QpProblem& problem, double feasibility_tolerance,
                                     int max_candidates, Eigen::VectorXd* u, int* candidates) {
   const int n = problem.num_vars();
   const int m = problem.num_rows();
@@ -55,7 +55,13 @@ QpStatus ActiveSetEnumerator::Solve(const QpProblem& problem, double feasibility
     *u = candidate_;
     return QpStatus::kSolved;
   }
-  if (FirstUnreachableRow(problem, feasibility_tolerance) >= 0) return QpStatus::kInfeasible;
+  for (int i = 0; i < m; ++i) {
+    double magnitude = 0.0;
+    const double sup = RowSupremumOverBox(problem.A.row(i), problem.lo, problem.hi, &magnitude);
+    if (sup < problem.b[i] - feasibility_tolerance * (1.0 + std::abs(problem.b[i]) + magnitude)) {
+      return QpStatus::kInfeasible;
+    }
+  }
 
   double best_objective = std::numeric_limits<double>::infinity();
   for (std::int64_t code = 0; code < count; ++code) {
@@ -82,7 +88,7 @@ QpStatus ActiveSetEnumerator::Solve(const QpProblem& problem, double feasibility
   return QpStatus::kInfeasible;
 }
 
-ActiveSetEnumerator::CandidateOutcome ActiveSetEnumerator::Evaluate(const QpProblem& problem,
+ActiveSetReference::CandidateOutcome ActiveSetReference::Evaluate(const QpProblem& problem,
                                                                     std::int64_t code,
                                                                     double tolerance) {
   const int n = problem.num_vars();
@@ -178,4 +184,4 @@ ActiveSetEnumerator::CandidateOutcome ActiveSetEnumerator::Evaluate(const QpProb
   return CandidateOutcome::kOptimal;
 }
 
-}  // namespace cbfnav::solvers::internal
+}  // namespace cbfnav::solvers::testing

@@ -1,6 +1,8 @@
 #pragma once
 
-// The analytic backend's exact solver for m > 1 (internal header).
+// An independent oracle for the solver tests: exhaustive active-set enumeration, 3^n 2^m
+// candidates (the analytic backend's method for m > 1 until the dual active-set method replaced
+// it). Slow but simple, and it shares no code with the backend it checks.
 
 #include <cstdint>
 
@@ -10,7 +12,7 @@
 #include "cbfnav/solvers/qp_problem.h"
 #include "cbfnav/solvers/qp_result.h"
 
-namespace cbfnav::solvers::internal {
+namespace cbfnav::solvers::testing {
 
 /// Solves the projection QP exactly by enumerating active sets: every variable at lo, at hi or
 /// free, every row active (held with equality) or not. For each candidate the free variables
@@ -21,7 +23,7 @@ namespace cbfnav::solvers::internal {
 /// the objective is a projection and KKT is sufficient. Some optimal candidate always has
 /// linearly independent active gradients, so rank-deficient candidates are skipped.
 /// Workspaces have a fixed capacity: no heap allocation.
-class ActiveSetEnumerator {
+class ActiveSetReference {
  public:
   /// The most variables the fixed-capacity workspaces hold; 3^kMaxVars already exceeds
   /// kMaxCandidates, so every problem within the candidate limit fits.
@@ -51,4 +53,4 @@ class ActiveSetEnumerator {
   Eigen::ColPivHouseholderQR<Matrix> qr_;
 };
 
-}  // namespace cbfnav::solvers::internal
+}  // namespace cbfnav::solvers::testing
