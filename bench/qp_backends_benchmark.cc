@@ -1,11 +1,17 @@
-// Solve time of every QP backend on one fixed, seeded set of paper-shaped problems (n = 3, m = 1,
-// box +-0.1 m/s, |u_nom| about 1 m/s, rows from the VCBF's and DCBF's gradients), all in one run,
-// on a mixed set (half the rows active) and an inactive-only set.
+// Solve time of every QP backend on fixed, seeded problem sets, all in one run:
+//  - paper-shaped (n = 3, m = 1, box +-0.1 m/s, |u_nom| about 1 m/s, rows from the VCBF's and
+//    DCBF's gradients): a mixed set (half the rows active) and an inactive-only set;
+//  - filter-shaped with several rows (issue 13), m = 5 and m = 9: four image-edge rows per
+//    protected point (half-spaces of the cone |x| <= z tan a, |y| <= z tan b, as rows on the
+//    velocity) plus a DCBF row, box +-0.1 m/s ("rect5", "rect9");
+//  - random multi-row problems, m = 5 and m = 9, rows through a random point of the box
+//    ("random5", "random9").
 //
 // With no arguments it runs 5 repetitions of each benchmark (Google Benchmark then reports the
 // mean, median, stddev and a p99 across repetitions) and ends with a comparison table: median
-// time per solve (wall and CPU), a per-solve p99, the ratio to analytic, heap allocations per
-// solve, iterations and issue 2's targets. Each benchmark checks every answer of its timed loop
+// time per solve (wall and CPU), a per-solve p99, the ratio to analytic through Solve() and to
+// analytic's kernel (SolveValidated, what Solve() wraps), heap allocations per solve, iterations
+// and the targets of issues 2, 11 and 13. Each benchmark checks every answer of its timed loop
 // against analytic's afterwards (SkipWithError on any failure), so a failed solve cannot look
 // fast.
 //
@@ -30,6 +36,7 @@
 #include <memory>
 #include <new>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -184,49 +191,169 @@ void DescendingRow(std::mt19937_64* rng, QpProblem* p) {
 struct ProblemSet {
   std::vector<QpProblem> problems;
   std::vector<Eigen::VectorXd> expected;  // analytic's answers
-  int active = 0;
+  int active = 0;                         // problems where clip(u_nom) breaks a row
 };
 
+struct Answer {
+  Eigen::VectorXd u;
+  bool active = false;  // clip(u_nom) breaks a row
+};
+
+// analytic's answer to p, or nullopt when p is infeasible (the filter relaxes those rows before
+// any backend sees them, so the sets skip them).
+std::optional<Answer> Solve(const QpProblem& p, AnalyticQpSolver* analytic) {
+  const QpResult result = analytic->Solve(p);
+  if (!result.ok()) return std::nullopt;
+  const Eigen::VectorXd clipped = p.u_nom.cwiseMax(p.lo).cwiseMin(p.hi);
+  return Answer{result.u, (result.u - clipped).cwiseAbs().maxCoeff() > 0.0};
+}
+
+void Add(const QpProblem& p, const Answer& answer, ProblemSet* set) {
+  set->problems.push_back(p);
+  set->expected.push_back(answer.u);
+  set->active += answer.active;
+}
+
+// The a-priori velocity: about 1 m/s, mostly forward.
+Eigen::Vector3d NominalVelocity(std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double speed = 0.7 + 0.6 * uniform(*rng);
+  const double yaw = 0.6 * (2.0 * uniform(*rng) - 1.0);
+  return {speed * std::cos(yaw), speed * std::sin(yaw), 0.3 * (2.0 * uniform(*rng) - 1.0)};
+}
+
 // Rejection-samples paper-shaped problems until the set holds the wanted number of active
-// (clip(u_nom) breaks the row) and inactive ones; infeasible draws are skipped (the filter
-// relaxes those before any backend sees them).
-ProblemSet MakeSet(int active_wanted, std::uint64_t seed) {
+// (clip(u_nom) breaks the row) and inactive ones; infeasible draws are skipped.
+ProblemSet MakePaperSet(int active_wanted, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   AnalyticQpSolver analytic;
   ProblemSet set;
-  int inactive = 0;
   while (static_cast<int>(set.problems.size()) < kProblemsPerSet) {
     QpProblem p(3, 1);
     p.lo.setConstant(-kBox);
     p.hi.setConstant(kBox);
-    // The a-priori velocity: about 1 m/s, mostly forward.
-    const double speed = 0.7 + 0.6 * uniform(rng);
-    const double yaw = 0.6 * (2.0 * uniform(rng) - 1.0);
-    p.u_nom << speed * std::cos(yaw), speed * std::sin(yaw), 0.3 * (2.0 * uniform(rng) - 1.0);
+    p.u_nom = NominalVelocity(&rng);
     if (uniform(rng) < 0.5) {
       VisualLockingRow(&rng, &p);
     } else {
       DescendingRow(&rng, &p);
     }
-    const QpResult result = analytic.Solve(p);
-    if (!result.ok()) continue;
-    const Eigen::VectorXd clipped = p.u_nom.cwiseMax(p.lo).cwiseMin(p.hi);
-    const bool is_active = (result.u - clipped).cwiseAbs().maxCoeff() > 0.0;
-    if (is_active ? set.active >= active_wanted : inactive >= kProblemsPerSet - active_wanted) {
+    const std::optional<Answer> answer = Solve(p, &analytic);
+    if (!answer) continue;
+    const int inactive = static_cast<int>(set.problems.size()) - set.active;
+    if (answer->active ? set.active >= active_wanted : inactive >= kProblemsPerSet - active_wanted) {
       continue;
     }
-    (is_active ? set.active : inactive) += 1;
-    set.problems.push_back(p);
-    set.expected.push_back(result.u);
+    Add(p, *answer, &set);
   }
   return set;
 }
 
+// Issue 13's filter rows at landing: the target's marker points (`points` of them, each with
+// four image-edge rows) and the DCBF. The camera looks down (z along its axis, parallel to the
+// body's z-down axis) from 0.4 to 2.5 m; with half-angles a, b (a little less than the camera's
+// 40 x 28 degrees) a point p in the camera frame is in the image when |x| <= z tan a and
+// |y| <= z tan b, four barriers h = z tan a -+ x, z tan b -+ y, each linear in p. The point moves
+// as p' = -u (body and target frames differ by a heading psi), so each condition
+// -grad_h . u >= -alpha h is the row -R(psi) grad_h with bound -alpha h, in the target frame of
+// the DCBF's row (eq. hd_derivative, landing gains).
+QpProblem RectFovProblem(int points, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const int m = 4 * points + 1;
+  QpProblem p(3, m);
+  p.lo.setConstant(-kBox);
+  p.hi.setConstant(kBox);
+  p.u_nom = NominalVelocity(rng);
+  const double tan_a = std::tan((40.0 - 5.0 * uniform(*rng)) * std::numbers::pi / 180.0);
+  const double tan_b = std::tan((28.0 - 4.0 * uniform(*rng)) * std::numbers::pi / 180.0);
+  const double alpha = 2.0 + 3.0 * uniform(*rng);
+  const double psi = std::numbers::pi * (2.0 * uniform(*rng) - 1.0);
+  const double c = std::cos(psi);
+  const double s = std::sin(psi);
+  const double z = 0.4 + 2.1 * uniform(*rng);
+  // The marker's centre somewhere in the image, its points 0.1 m apart (may reach an edge).
+  const double cx = z * tan_a * (2.0 * uniform(*rng) - 1.0) * 0.95;
+  const double cy = z * tan_b * (2.0 * uniform(*rng) - 1.0) * 0.95;
+  int row = 0;
+  for (int k = 0; k < points; ++k) {
+    const double x = cx + 0.1 * (k - 0.5 * (points - 1));
+    const double y = cy;
+    const double h[4] = {z * tan_a - x, z * tan_a + x, z * tan_b - y, z * tan_b + y};
+    const Eigen::Vector3d grad[4] = {
+        {-1.0, 0.0, tan_a}, {1.0, 0.0, tan_a}, {0.0, -1.0, tan_b}, {0.0, 1.0, tan_b}};
+    for (int e = 0; e < 4; ++e) {
+      const Eigen::Vector3d g(c * grad[e].x() - s * grad[e].y(), s * grad[e].x() + c * grad[e].y(),
+                              grad[e].z());
+      p.A.row(row) = -g.transpose();
+      p.b[row] = -alpha * h[e];
+      ++row;
+    }
+  }
+  // The DCBF at the drone's position in the target frame, eq. (hd_derivative).
+  const double k1 = 120.6;
+  const double k2 = 4.2;
+  const double k3 = 0.35;
+  const double tx = 0.2 * (2.0 * uniform(*rng) - 1.0);
+  const double ty = 0.2 * (2.0 * uniform(*rng) - 1.0);
+  const double l = tx * tx + ty * ty;
+  const double bump = std::exp(-k1 * l);
+  const double h_d = z - k1 * k2 * l * bump - k3;  // z_T = -z: the drone z above the target
+  p.A.row(row) << 2.0 * k1 * k2 * tx * (k1 * l - 1.0) * bump,
+      2.0 * k1 * k2 * ty * (k1 * l - 1.0) * bump, -1.0;
+  p.b[row] = -3.5 * h_d;
+  return p;
+}
+
+// m rows with random directions and lengths (1e-2 to 10) through a random point of the box,
+// half of them tight there: feasible, with between none and several rows active.
+QpProblem RandomRowsProblem(int m, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  QpProblem p(3, m);
+  p.lo.setConstant(-kBox);
+  p.hi.setConstant(kBox);
+  p.u_nom = NominalVelocity(rng);
+  const Eigen::Vector3d point = kBox * Eigen::Vector3d(uniform(*rng), uniform(*rng), uniform(*rng));
+  for (int i = 0; i < m; ++i) {
+    Eigen::Vector3d normal(uniform(*rng), uniform(*rng), uniform(*rng));
+    normal *= std::pow(10.0, 1.5 * uniform(*rng) - 0.5) / std::max(normal.norm(), 1e-3);
+    p.A.row(i) = normal.transpose();
+    p.b[i] = normal.dot(point) - (i % 2 == 0 ? 0.0 : 0.05 * (1.0 + uniform(*rng)) * normal.norm());
+  }
+  return p;
+}
+
+template <typename Draw>
+ProblemSet MakeMultiRowSet(std::uint64_t seed, Draw draw) {
+  std::mt19937_64 rng(seed);
+  AnalyticQpSolver analytic;
+  ProblemSet set;
+  while (static_cast<int>(set.problems.size()) < kProblemsPerSet) {
+    const QpProblem p = draw(&rng);
+    if (const std::optional<Answer> answer = Solve(p, &analytic)) Add(p, *answer, &set);
+  }
+  return set;
+}
+
+// The sets in the order of the table; the first two are the paper's m = 1.
+const std::vector<std::string>& SetNames() {
+  static const std::vector<std::string> names = {"mixed", "inactive", "rect5",
+                                                 "rect9", "random5",  "random9"};
+  return names;
+}
+
 const ProblemSet& Set(const std::string& name) {
-  static const ProblemSet mixed = MakeSet(kProblemsPerSet / 2, 2024);
-  static const ProblemSet inactive = MakeSet(0, 2025);
-  return name == "mixed" ? mixed : inactive;
+  static const std::map<std::string, ProblemSet> sets = [] {
+    std::map<std::string, ProblemSet> built;
+    built["mixed"] = MakePaperSet(kProblemsPerSet / 2, 2024);
+    built["inactive"] = MakePaperSet(0, 2025);
+    built["rect5"] = MakeMultiRowSet(2026, [](auto* rng) { return RectFovProblem(1, rng); });
+    built["rect9"] = MakeMultiRowSet(2027, [](auto* rng) { return RectFovProblem(2, rng); });
+    built["random5"] = MakeMultiRowSet(2028, [](auto* rng) { return RandomRowsProblem(5, rng); });
+    built["random9"] = MakeMultiRowSet(2029, [](auto* rng) { return RandomRowsProblem(9, rng); });
+    return built;
+  }();
+  return sets.at(name);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -326,9 +453,9 @@ void BM_AnalyticKernel(benchmark::State& state, std::string set_name) {
 double P99(const std::vector<double>& values) { return Percentile(values, 0.99); }
 
 void RegisterAll() {
-  for (const char* set_name : {"mixed", "inactive"}) {
+  for (const std::string& set_name : SetNames()) {
     // analytic first: the others' ratios refer to it.
-    const std::string suffix = std::string("/") + set_name;
+    const std::string suffix = "/" + set_name;
     benchmark::RegisterBenchmark(("analytic" + suffix).c_str(), BM_Solve, "analytic", set_name)
         ->ComputeStatistics("p99", P99);
     benchmark::RegisterBenchmark(("analytic_kernel" + suffix).c_str(), BM_AnalyticKernel, set_name)
@@ -384,8 +511,9 @@ class SummaryReporter : public benchmark::ConsoleReporter {
 
   void PrintSummary(bool realtime_malloc) const {
     std::printf(
-        "\ncbfnav QP backends on paper-shaped problems (n = 3, m = 1, box +-%.1f m/s, "
-        "%d problems per set)\n",
+        "\ncbfnav QP backends, n = 3, box +-%.1f m/s, %d problems per set: mixed, inactive "
+        "(paper-shaped, m = 1),\nrect5, rect9 (filter-shaped, m = 5 and 9), random5, random9 "
+        "(random rows, m = 5 and 9)\n",
         kBox, kProblemsPerSet);
     std::printf(
         "median: Google Benchmark's time per solve (wall and CPU), median over "
@@ -394,32 +522,40 @@ class SummaryReporter : public benchmark::ConsoleReporter {
         "median, since other\nprocesses may share the 2 cores. Allocator: %s.\n\n",
         realtime_malloc ? "real-time (mallopt M_MMAP_MAX = 0, M_TRIM_THRESHOLD = -1)"
                         : "glibc default");
-    std::printf("%-26s %11s %11s %11s %10s %8s %6s  %s\n", "benchmark", "median", "median CPU",
-                "p99", "x analytic", "allocs", "iters", "target");
-    for (const char* set_name : {"mixed", "inactive"}) {
-      const auto analytic = rows_.find(std::string("analytic/") + set_name);
+    std::printf("%-24s %10s %11s %10s %10s %9s %7s %6s  %s\n", "benchmark", "median",
+                "median CPU", "p99", "x analytic", "x kernel", "allocs", "iters", "target");
+    for (const std::string& set_name : SetNames()) {
+      const double analytic = CpuMedian("analytic/" + set_name);
+      const double kernel = CpuMedian("analytic_kernel/" + set_name);
       for (const char* backend : {"analytic_kernel", "analytic", "nlopt", "ipopt"}) {
         const std::string name = std::string(backend) + "/" + set_name;
         const auto it = rows_.find(name);
         if (it == rows_.end()) continue;
         const Row& row = it->second;
         if (!row.error.empty()) {
-          std::printf("%-26s FAILED: %s\n", name.c_str(), row.error.c_str());
+          std::printf("%-24s FAILED: %s\n", name.c_str(), row.error.c_str());
           continue;
         }
-        const double ratio = analytic != rows_.end() && analytic->second.cpu_median_ns > 0.0
-                                 ? row.cpu_median_ns / analytic->second.cpu_median_ns
-                                 : 0.0;
-        std::printf("%-26s %11s %11s %11s %10.3g %8.2f %6.1f  %s\n", name.c_str(),
+        std::printf("%-24s %10s %11s %10s %10.3g %9.3g %7.2f %6.1f  %s\n", name.c_str(),
                     Duration(row.median_ns).c_str(), Duration(row.cpu_median_ns).c_str(),
-                    Duration(row.p99_ns).c_str(), ratio, row.allocs, row.iterations,
+                    Duration(row.p99_ns).c_str(), Ratio(row.cpu_median_ns, analytic),
+                    Ratio(row.cpu_median_ns, kernel), row.allocs, row.iterations,
                     Target(backend, set_name, row).c_str());
       }
     }
+    const double solve = CpuMedian("analytic/mixed");
+    const double kernel = CpuMedian("analytic_kernel/mixed");
+    if (solve > 0.0 && kernel > 0.0) {
+      std::printf(
+          "\nanalytic/mixed through QpSolver::Solve(): %s CPU median, %.2f x the kernel's %s "
+          "(validation, the\nstopwatch, the backend call and the feasibility re-check; "
+          "sub-microsecond solves are timed one in 16).\n",
+          Duration(solve).c_str(), solve / kernel, Duration(kernel).c_str());
+    }
     std::printf(
-        "\nanalytic_kernel is the closed form alone (AnalyticQpSolver::SolveValidated); "
-        "the other rows go through\nQpSolver::Solve(): validation, two steady_clock "
-        "reads (~25 ns each on this VM), the backend and the re-check.\n");
+        "analytic_kernel is AnalyticQpSolver::SolveValidated alone: the closed form for m = 1, "
+        "the dual active-set\nmethod for m > 1 (iters: its steps). x analytic, x kernel: CPU "
+        "median over analytic's on the same set.\n");
   }
 
  private:
@@ -435,24 +571,42 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     return text;
   }
 
-  // Issue 2's targets (single thread, this 2-core machine).
+  static double Ratio(double value, double reference) {
+    return reference > 0.0 ? value / reference : 0.0;
+  }
+
+  double CpuMedian(const std::string& name) const {
+    const auto it = rows_.find(name);
+    return it == rows_.end() || !it->second.error.empty() ? 0.0 : it->second.cpu_median_ns;
+  }
+
+  // The targets of issue 2 (m = 1: the kernel, nlopt, ipopt), issue 11 (analytic/mixed through
+  // Solve()) and issue 13 (the kernel at m = 5); no allocation on any analytic path. Single
+  // thread, this 2-core machine.
   static std::string Target(const std::string& backend, const std::string& set_name,
                             const Row& row) {
-    double limit_ns = 0.0;
-    std::string text;
-    if (backend == "analytic" || backend == "analytic_kernel") {
-      limit_ns = set_name == "mixed" ? 50.0 : 10.0;
-      text = set_name == "mixed" ? "median <= 50 ns" : "median <= 10 ns";
-      text += ", 0 allocs";
-    } else if (backend == "nlopt") {
-      limit_ns = 10e3;
-      text = "median <= 10 us";
-    } else {
-      limit_ns = 2e6;
-      text = "median <= 2 ms";
+    const bool paper = set_name == "mixed" || set_name == "inactive";
+    const bool m5 = set_name == "rect5" || set_name == "random5";
+    double limit_ns = 0.0;  // 0: no time target
+    if (backend == "analytic_kernel") {
+      limit_ns = set_name == "mixed" ? 50.0 : set_name == "inactive" ? 10.0 : m5 ? 300.0 : 0.0;
+    } else if (backend == "analytic") {
+      limit_ns = set_name == "mixed" ? 40.0 : 0.0;
+    } else if (paper) {
+      limit_ns = backend == "nlopt" ? 10e3 : 2e6;
     }
-    bool met = row.cpu_median_ns <= limit_ns;
-    if (backend.rfind("analytic", 0) == 0) met = met && row.allocs == 0.0;
+    const bool analytic = backend.rfind("analytic", 0) == 0;
+    if (limit_ns == 0.0 && !analytic) return "-";
+    std::string text;
+    bool met = true;
+    if (limit_ns > 0.0) {
+      text = "median <= " + Duration(limit_ns);
+      met = row.cpu_median_ns <= limit_ns;
+    }
+    if (analytic) {
+      text += text.empty() ? "0 allocs" : ", 0 allocs";
+      met = met && row.allocs == 0.0;
+    }
     return text + (met ? ": met" : ": MISSED");
   }
 

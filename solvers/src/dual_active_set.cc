@@ -33,7 +33,7 @@ void RotateColumns(Matrix* J, int i, int k, double c, double s) {
 
 template <int kN>
 double DualActiveSet<kN>::Slack(int k) const {
-  if (k < m_) return problem_->A.row(k).dot(x_) - problem_->b[k];
+  if (k < m_) return Vector(problem_->A.row(k).transpose()).dot(x_) - problem_->b[k];
   if (k < m_ + n_) return x_[k - m_] - lo_[k - m_];
   return hi_[k - m_ - n_] - x_[k - m_ - n_];
 }
@@ -50,14 +50,14 @@ double DualActiveSet<kN>::Allowance(int k) const {
 }
 
 template <int kN>
-double DualActiveSet<kN>::NormalNorm(int k) const {
-  return k < m_ ? problem_->A.row(k).norm() : 1.0;
+double DualActiveSet<kN>::NormalSquaredNorm(int k) const {
+  return k < m_ ? Vector(problem_->A.row(k).transpose()).squaredNorm() : 1.0;
 }
 
 template <int kN>
 void DualActiveSet<kN>::ProjectNormal(int k) {
   if (k < m_) {
-    d_.noalias() = J_.transpose() * problem_->A.row(k).transpose();
+    d_.noalias() = J_.transpose() * Vector(problem_->A.row(k).transpose());
   } else if (k < m_ + n_) {
     d_ = J_.row(k - m_).transpose();
   } else {
@@ -106,9 +106,10 @@ void DualActiveSet<kN>::StartAtClippedNominal() {
       x_[j] = at_lo ? lo_[j] : hi_[j];
       active_[q_] = at_lo ? m_ + j : m_ + n_ + j;
       lambda_[q_] = std::abs(u_nom - x_[j]);
-      active_norm_[q_] = 1.0;
+      active_norm2_[q_] = 1.0;
       J_(j, q_) = at_lo ? 1.0 : -1.0;
       R_(q_, q_) = 1.0;
+      inverse_diagonal_[q_] = 1.0;
       ++q_;
     }
   }
@@ -120,15 +121,28 @@ void DualActiveSet<kN>::StartAtClippedNominal() {
 
 template <int kN>
 int DualActiveSet<kN>::MostViolated() const {
+  // The score violation^2 / ||n_k||^2 compares distances to the planes.
   int worst = -1;
-  double worst_score = 0.0;  // violation^2 / ||n_k||^2: compares distances to the planes
-  for (int k = 0; k < m_ + 2 * n_; ++k) {
-    const double slack = Slack(k);
-    if (slack >= 0.0 || slack >= -Allowance(k)) continue;
-    const double norm = NormalNorm(k);
-    const double score = slack * slack / (norm * norm);
+  double worst_score = 0.0;
+  for (int i = 0; i < m_; ++i) {
+    const Vector a = problem_->A.row(i).transpose();
+    const double slack = a.dot(x_) - problem_->b[i];
+    if (slack >= 0.0 || slack >= -Allowance(i)) continue;
+    const double score = slack * slack / a.squaredNorm();
     if (score > worst_score) {
       worst_score = score;
+      worst = i;
+    }
+  }
+  for (int j = 0; j < n_; ++j) {
+    const double below = x_[j] - lo_[j];
+    const double above = hi_[j] - x_[j];
+    const double slack = std::min(below, above);
+    if (slack >= 0.0) continue;
+    const int k = below < above ? m_ + j : m_ + n_ + j;
+    if (slack >= -Allowance(k)) continue;
+    if (slack * slack > worst_score) {
+      worst_score = slack * slack;
       worst = k;
     }
   }
@@ -140,9 +154,11 @@ void DualActiveSet<kN>::Add(int k, double multiplier) {
   // Rotate d = J^T n_k so that only its first q + 1 entries remain: they are R's new column.
   for (int i = n_ - 1; i > q_; --i) {
     if (d_[i] == 0.0) continue;
-    const double h = std::hypot(d_[i - 1], d_[i]);
-    const double c = d_[i - 1] / h;
-    const double s = d_[i] / h;
+    // sqrt(a^2 + b^2) rather than hypot: normals here are far from over- and underflow.
+    const double h = std::sqrt(d_[i - 1] * d_[i - 1] + d_[i] * d_[i]);
+    const double inverse = 1.0 / h;
+    const double c = d_[i - 1] * inverse;
+    const double s = d_[i] * inverse;
     d_[i - 1] = h;
     d_[i] = 0.0;
     RotateColumns(&J_, i - 1, i, c, s);
@@ -150,7 +166,8 @@ void DualActiveSet<kN>::Add(int k, double multiplier) {
   for (int i = 0; i < n_; ++i) R_(i, q_) = i <= q_ ? d_[i] : 0.0;
   active_[q_] = k;
   lambda_[q_] = multiplier;
-  active_norm_[q_] = NormalNorm(k);
+  active_norm2_[q_] = NormalSquaredNorm(k);
+  inverse_diagonal_[q_] = 1.0 / d_[q_];
   ++q_;
 }
 
@@ -160,7 +177,8 @@ void DualActiveSet<kN>::Drop(int position) {
     R_.col(i) = R_.col(i + 1);
     active_[i] = active_[i + 1];
     lambda_[i] = lambda_[i + 1];
-    active_norm_[i] = active_norm_[i + 1];
+    active_norm2_[i] = active_norm2_[i + 1];
+    inverse_diagonal_[i] = inverse_diagonal_[i + 1];
   }
   R_.col(q_ - 1).setZero();
   // R is now upper Hessenberg from column `position` on: rotate its rows (and J's columns) back.
@@ -168,9 +186,11 @@ void DualActiveSet<kN>::Drop(int position) {
     const double a = R_(i, i);
     const double b = R_(i + 1, i);
     if (b == 0.0) continue;
-    const double h = std::hypot(a, b);
-    const double c = a / h;
-    const double s = b / h;
+    const double h = std::sqrt(a * a + b * b);
+    const double inverse = 1.0 / h;
+    const double c = a * inverse;
+    const double s = b * inverse;
+    inverse_diagonal_[i] = inverse;  // R(i, i) becomes h
     for (int col = i; col < q_ - 1; ++col) {
       const double upper = R_(i, col);
       const double lower = R_(i + 1, col);
@@ -193,7 +213,9 @@ QpStatus DualActiveSet<kN>::Solve(const QpProblem& problem, double tolerance, in
   *steps = 0;
   if constexpr (kN == Eigen::Dynamic) {
     if (x_.size() != n_) {
-      for (Vector* v : {&x_, &lo_, &hi_, &d_, &z_, &r_, &lambda_, &active_norm_}) v->resize(n_);
+      for (Vector* v : {&x_, &lo_, &hi_, &d_, &z_, &r_, &lambda_, &active_norm2_, &inverse_diagonal_}) {
+        v->resize(n_);
+      }
       active_.resize(n_);
       J_.resize(n_, n_);
       R_.resize(n_, n_);
@@ -218,23 +240,28 @@ QpStatus DualActiveSet<kN>::Solve(const QpProblem& problem, double tolerance, in
       for (int i = q_ - 1; i >= 0; --i) {  // r = R^-1 d_1: n_p's coordinates on the active normals
         double sum = d_[i];
         for (int k = i + 1; k < q_; ++k) sum -= R_(i, k) * r_[k];
-        r_[i] = sum / R_(i, i);
+        r_[i] = sum * inverse_diagonal_[i];
       }
-      const double norm_p = NormalNorm(p);
-      const bool dependent = d2_squared <= kDependence * kDependence * norm_p * norm_p;
+      const double norm2_p = NormalSquaredNorm(p);
+      const bool dependent = d2_squared <= kDependence * kDependence * norm2_p;
 
       // The longest step before an active multiplier reaches zero (t1), and the full step that
-      // satisfies p (t2).
+      // satisfies p (t2). The smallest ratio lambda_i / r_i is found without dividing.
       int limiting = -1;
-      double t1 = kInfinity;
+      double numerator = 0.0;
+      double denominator = 0.0;
       for (int i = 0; i < q_; ++i) {
-        if (r_[i] * active_norm_[i] <= kDependence * norm_p) continue;
-        const double t = lambda_[i] / r_[i];
-        if (t < t1) {
-          t1 = t;
+        // r_i ||n_i|| > kDependence ||n_p||: r_i is more than rounding, and positive.
+        if (r_[i] <= 0.0 || r_[i] * r_[i] * active_norm2_[i] <= kDependence * kDependence * norm2_p) {
+          continue;
+        }
+        if (limiting < 0 || lambda_[i] * denominator < numerator * r_[i]) {
+          numerator = lambda_[i];
+          denominator = r_[i];
           limiting = i;
         }
       }
+      const double t1 = limiting < 0 ? kInfinity : numerator / denominator;
       if (dependent && limiting < 0) return QpStatus::kInfeasible;
       const double t2 = dependent ? kInfinity : std::max(0.0, -Slack(p) / d2_squared);
       const double t = std::min(t1, t2);

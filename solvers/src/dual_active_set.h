@@ -51,7 +51,7 @@ class DualActiveSet {
   // Constraint k: rows 0..m-1, then lower bounds m..m+n-1, then upper bounds m+n..m+2n-1.
   double Slack(int k) const;
   double Allowance(int k) const;
-  double NormalNorm(int k) const;
+  double NormalSquaredNorm(int k) const;
   void ProjectNormal(int k);  // d_ = J^T n_k
 
   bool PresolveRows();  // false: a row is above its sup over the box
@@ -68,7 +68,8 @@ class DualActiveSet {
   Vector x_, lo_, hi_;     // iterate; the box with forced faces pinned
   Vector d_, z_, r_;       // J^T n_p; the primal direction; the dual direction
   Vector lambda_;          // multipliers of the active constraints (of the 1/2-scaled objective)
-  Vector active_norm_;     // ||n_k|| of each active constraint
+  Vector active_norm2_;    // ||n_k||^2 of each active constraint
+  Vector inverse_diagonal_;  // 1 / R(i, i)
   IndexVector active_;     // their indices
   Matrix J_, R_;
 };

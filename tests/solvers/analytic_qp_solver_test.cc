@@ -1,6 +1,7 @@
 // What only the analytic backend promises: exactness for any n, in closed form for m <= 1 and by
 // the dual active-set method for m > 1, on degenerate problems too, checked against exhaustive
 // active-set enumeration (an oracle that shares no code with it) and an independent KKT test.
+// Hand-checked degenerate cases are in the shared table (known_answers.cc), run on every backend.
 
 #include <random>
 #include <sstream>
@@ -102,89 +103,6 @@ TEST(AnalyticQpSolver, FilterShapedRowsMatchExhaustiveEnumeration) {
     ASSERT_EQ(result.status, QpStatus::kSolved) << result.message << "\n" << Describe(problem);
     ASSERT_LE((result.u - expected).cwiseAbs().maxCoeff(), 1e-9) << Describe(problem);
   }
-}
-
-// Hand-checked degenerate cases, each on the box [-1, 1]^2 unless said otherwise.
-QpProblem Square(const Eigen::Vector2d& u_nom, const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
-  return MakeProblem(u_nom, A, b, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
-}
-
-Eigen::MatrixXd Rows(std::initializer_list<std::initializer_list<double>> rows) {
-  Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), 2);
-  int i = 0;
-  for (const auto& row : rows) {
-    int j = 0;
-    for (double x : row) a(i, j++) = x;
-    ++i;
-  }
-  return a;
-}
-
-Eigen::VectorXd Values(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  int i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
-
-TEST(AnalyticQpSolver, DuplicateRowsTakeTheTighterBound) {
-  // x >= 0.5 twice, then x >= 0.8 (the same normal): the projection of 0 is (0.8, 0).
-  const QpProblem p = Square({0, 0}, Rows({{1, 0}, {1, 0}, {2, 0}}), Values({0.5, 0.5, 1.6}));
-  const QpResult r = AnalyticQpSolver().Solve(p);
-  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
-  EXPECT_NEAR(r.u[0], 0.8, 1e-15);
-  EXPECT_NEAR(r.u[1], 0.0, 1e-15);
-}
-
-TEST(AnalyticQpSolver, ADependentRowThatIsImpliedChangesNothing) {
-  // x >= 0.5, y >= 0.5 and their sum x + y >= 1: the corner (0.5, 0.5), where all three are
-  // active but only two normals are independent.
-  const QpProblem p = Square({0, 0}, Rows({{1, 0}, {0, 1}, {1, 1}}), Values({0.5, 0.5, 1.0}));
-  const QpResult r = AnalyticQpSolver().Solve(p);
-  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
-  EXPECT_NEAR(r.u[0], 0.5, 1e-15);
-  EXPECT_NEAR(r.u[1], 0.5, 1e-15);
-  EXPECT_EQ(CheckKkt(p, r.u), "");
-}
-
-TEST(AnalyticQpSolver, RowsThatContradictADependentRowAreInfeasible) {
-  // x >= 0.5, y >= 0.5, but -x - y >= -0.9: each row alone holds somewhere in the box; together
-  // they ask x + y >= 1 and x + y <= 0.9 (Farkas: the third normal is -1 times the others).
-  const QpProblem p = Square({0, 0}, Rows({{1, 0}, {0, 1}, {-1, -1}}), Values({0.5, 0.5, -0.9}));
-  const QpResult r = AnalyticQpSolver().Solve(p);
-  EXPECT_EQ(r.status, QpStatus::kInfeasible);
-  EXPECT_EQ(r.message, "no u in the box satisfies A u >= b");
-}
-
-TEST(AnalyticQpSolver, ARowAtItsSupPinsTheFaceItForces) {
-  // x + y >= 2 at the sup over [-1, 1]^2 leaves only the corner (1, 1); a second row that is
-  // slack there does not change it.
-  const QpProblem p = Square({-0.3, 0.2}, Rows({{1, 1}, {1, -1}}), Values({2.0, -5.0}));
-  const QpResult r = AnalyticQpSolver().Solve(p);
-  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
-  EXPECT_EQ(r.u[0], 1.0);
-  EXPECT_EQ(r.u[1], 1.0);
-}
-
-TEST(AnalyticQpSolver, ZeroRowsHoldOrFailOnTheirBound) {
-  // 0 . u >= 0 always holds: the answer is that of the other row (x >= 0.4). 0 . u >= 0.1 never.
-  QpProblem p = Square({0, 0.3}, Rows({{0, 0}, {1, 0}}), Values({0.0, 0.4}));
-  QpResult r = AnalyticQpSolver().Solve(p);
-  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
-  EXPECT_NEAR(r.u[0], 0.4, 1e-15);
-  EXPECT_NEAR(r.u[1], 0.3, 1e-15);
-  p.b[0] = 0.1;
-  EXPECT_EQ(AnalyticQpSolver().Solve(p).status, QpStatus::kInfeasible);
-}
-
-TEST(AnalyticQpSolver, FixedCoordinatesStayFixed) {
-  // y fixed at 0.25 (lo = hi); x + y >= 1 then needs x = 0.75.
-  QpProblem p = Square({0, 0}, Rows({{1, 1}, {1, -1}}), Values({1.0, -2.0}));
-  p.lo[1] = p.hi[1] = 0.25;
-  const QpResult r = AnalyticQpSolver().Solve(p);
-  ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
-  EXPECT_NEAR(r.u[0], 0.75, 1e-15);
-  EXPECT_EQ(r.u[1], 0.25);
 }
 
 TEST(AnalyticQpSolver, ManyVariablesAndRowsUseTheDynamicWorkspace) {

@@ -20,15 +20,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A valid paper-shaped problem for the mutations to break.
-QpProblem ValidProblem() {
-  QpProblem p(3, 1);
-  p.u_nom << 1.0, 0.0, 0.0;
-  p.A << -1.0, 0.0, -1.0;
-  p.b << -0.05;
-  p.lo.setConstant(-0.1);
-  p.hi.setConstant(0.1);
-  return p;
-}
+QpProblem ValidProblem() { return ConeEdgeProblem(); }
 
 struct Mutation {
   const char* name;

@@ -26,7 +26,10 @@ TEST_P(KnownAnswerTest, MatchesTheHandDerivedOptimum) {
 
   EXPECT_EQ(result.solver_id, config.id);
   if (!config.handles_multiple_rows && known.problem.num_rows() > 1) {
-    EXPECT_EQ(result.status, QpStatus::kUnsupported) << result.message;
+    // A single unreachable row is certified before the shape is looked at.
+    const bool certified = known.status == QpStatus::kInfeasible && known.single_row_certificate;
+    EXPECT_EQ(result.status, certified ? QpStatus::kInfeasible : QpStatus::kUnsupported)
+        << result.message;
     EXPECT_FALSE(result.message.empty());
     return;
   }

@@ -167,6 +167,56 @@ std::vector<KnownAnswer> Build() {
       "five_variables_two_rows",
       Problem(V({2, 0, 0, 0, -0.5}), Rows(5, {{1, 1, 1, 1, 1}, {0, 0, 0, 0, 1}}), V({1.3, 0}), 1.0),
       V({1, 0.1, 0.1, 0.1, 0})));
+
+  // Degenerate several-row cases (issue 13), n = 2 on [-1, 1]^2 unless said otherwise.
+  // x >= 0.5 twice, then 2 x >= 1.6 (the same normal, scaled): the projection of 0 is (0.8, 0).
+  cases.push_back(Solved("duplicate_rows_tighter_bound",
+                         Problem(V({0, 0}), Rows(2, {{1, 0}, {1, 0}, {2, 0}}), V({0.5, 0.5, 1.6}), 1),
+                         V({0.8, 0})));
+
+  // x >= 0.5, y >= 0.5 and their sum x + y >= 1: the corner (0.5, 0.5), where all three rows are
+  // active but only two normals are independent (2 u = (1, 1) = 1 (1, 0) + 1 (0, 1)).
+  cases.push_back(Solved("dependent_row_implied",
+                         Problem(V({0, 0}), Rows(2, {{1, 0}, {0, 1}, {1, 1}}), V({0.5, 0.5, 1}), 1),
+                         V({0.5, 0.5})));
+
+  // x >= 0.5, y >= 0.5, but -x - y >= -0.9: each row holds somewhere in the box, together they
+  // ask x + y >= 1 and x + y <= 0.9 (Farkas: the third normal is -1 times the sum of the others).
+  cases.push_back(Infeasible(
+      "dependent_row_contradicts",
+      Problem(V({0, 0}), Rows(2, {{1, 0}, {0, 1}, {-1, -1}}), V({0.5, 0.5, -0.9}), 1),
+      /*single_row_certificate=*/false));
+
+  // x + y >= 2 is the sup over the box: only the corner (1, 1); x - y >= -5 is slack there.
+  cases.push_back(WithoutInterior(
+      "row_at_sup_beside_another",
+      Problem(V({-0.3, 0.2}), Rows(2, {{1, 1}, {1, -1}}), V({2, -5}), 1), V({1, 1})));
+
+  // 0 . u >= 0 always holds: the answer is the other row's, x >= 0.4.
+  cases.push_back(Solved("zero_row_beside_another",
+                         Problem(V({0, 0.3}), Rows(2, {{0, 0}, {1, 0}}), V({0, 0.4}), 1),
+                         V({0.4, 0.3})));
+
+  // ... 0 . u >= 0.1 never does.
+  cases.push_back(Infeasible("zero_row_infeasible_beside_another",
+                             Problem(V({0, 0.3}), Rows(2, {{0, 0}, {1, 0}}), V({0.1, 0.4}), 1),
+                             /*single_row_certificate=*/true));
+
+  // y fixed at 0.25 (lo = hi): x + y >= 1 needs x = 0.75; x - y >= -2 is slack.
+  {
+    QpProblem p = Problem(V({0, 0}), Rows(2, {{1, 1}, {1, -1}}), V({1, -2}), 1);
+    p.lo[1] = p.hi[1] = 0.25;
+    cases.push_back(Solved("fixed_coordinate_two_rows", p, V({0.75, 0.25})));
+  }
+
+  // Five rows like a rectangular field of view's four edges and a descent limit, n = 3 in the
+  // paper's box: u_x <= 0.02, u_x >= -0.05, u_y <= 0.03, u_y >= -0.1, u_z <= 0. From
+  // u_nom = (1, 0.5, 0.2) each upper row clips its coordinate: (0.02, 0.03, 0).
+  cases.push_back(Solved("five_rows_like_a_field_of_view",
+                         Problem(V({1, 0.5, 0.2}),
+                                 Rows(3, {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}}),
+                                 V({-0.02, -0.05, -0.03, -0.1, 0}), kBox),
+                         V({0.02, 0.03, 0})));
   return cases;
 }
 

@@ -49,6 +49,16 @@ QpProblem MakeProblem(const Eigen::VectorXd& u_nom, const Eigen::MatrixXd& A,
   return problem;
 }
 
+QpProblem ConeEdgeProblem() {
+  QpProblem p(3, 1);
+  p.u_nom << 1.0, 0.0, 0.0;
+  p.A << -1.0, 0.0, -1.0;
+  p.b << -0.05;
+  p.lo.setConstant(-0.1);
+  p.hi.setConstant(0.1);
+  return p;
+}
+
 std::string CheckKkt(const QpProblem& p, const Eigen::VectorXd& u) {
   const int n = p.num_vars();
   const int m = p.num_rows();

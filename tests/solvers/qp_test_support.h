@@ -17,6 +17,10 @@ QpProblem MakeProblem(const Eigen::VectorXd& u_nom, const Eigen::MatrixXd& A,
                       const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
                       const Eigen::VectorXd& hi);
 
+/// The paper's filter at the VCBF cone's edge (known_answers.cc, nominal_outside_box_active):
+/// u_nom = (1, 0, 0), row -u_x - u_z >= -0.05, box +-0.1; the optimum is (0.1, 0, -0.05).
+QpProblem ConeEdgeProblem();
+
 /// Checks the KKT conditions of minimize ||u - u_nom||^2 s.t. A u >= b, lo <= u <= hi at u,
 /// without any solver code: primal feasibility (relative tolerance 1e-7), then stationarity
 /// 2 (u - u_nom) = A^T mu + nu_lo - nu_hi with mu, nu >= 0 supported only on constraints that

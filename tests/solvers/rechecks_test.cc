@@ -20,17 +20,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// At the VCBF cone's edge (known_answers.cc, nominal_outside_box_active): the optimum is
-// (0.1, 0, -0.05), with the row and the upper bound of u_x active.
-QpProblem ConeEdge() {
-  QpProblem p(3, 1);
-  p.u_nom << 1.0, 0.0, 0.0;
-  p.A << -1.0, 0.0, -1.0;
-  p.b << -0.05;
-  p.lo.setConstant(-0.1);
-  p.hi.setConstant(0.1);
-  return p;
-}
+// At the VCBF cone's edge the optimum is (0.1, 0, -0.05), with the row and u_x's upper bound
+// active.
+QpProblem ConeEdge() { return ConeEdgeProblem(); }
 
 // A backend that answers whatever its script says, called iterative (re-checked for optimality).
 class ScriptedSolver final : public QpSolver {
