@@ -14,7 +14,7 @@ using SteadyClock = std::chrono::steady_clock;
 bool HasInvariantTsc() {
 #if CBFNAV_HAS_TSC
   unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
-  if (__get_cpuid_max(0x80000000U, nullptr) < 0x80000007U) return false;
+  if (static_cast<unsigned>(__get_cpuid_max(0x80000000U, nullptr)) < 0x80000007U) return false;
   __get_cpuid(0x80000007U, &eax, &ebx, &ecx, &edx);
   return (edx & (1U << 8)) != 0;
 #else

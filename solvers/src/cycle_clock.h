@@ -32,9 +32,10 @@ class CycleClock {
     return std::chrono::steady_clock::now().time_since_epoch().count();
   }
 
-  /// Seconds between two readings.
+  /// Seconds between two readings (never negative: a thread moved between two cores whose
+  /// counters disagree by a few ticks reads as 0).
   double Seconds(std::int64_t start, std::int64_t end) const {
-    return static_cast<double>(end - start) * seconds_per_unit_;
+    return end > start ? static_cast<double>(end - start) * seconds_per_unit_ : 0.0;
   }
 
   /// Whether readings come from the time-stamp counter (false: steady_clock).

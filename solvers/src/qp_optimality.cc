@@ -22,6 +22,7 @@ bool OptimalityCheck::SolveNnls(int k) {
   const auto G = columns_.leftCols(k);
   y_.setZero(k);
   passive_.setZero(k);
+  if (k == 0) return true;  // no candidates: y is empty
   // A column enters when it would lower the residual by more than rounding could.
   const double entry_tolerance =
       1e-14 * (1.0 + target_.cwiseAbs().maxCoeff()) * (1.0 + G.cwiseAbs().maxCoeff()) * n;

@@ -36,7 +36,9 @@ int* volatile g_escape = nullptr;  // keeps the compiler from eliding a new/dele
 
 namespace {
 void OnMalloc(const volatile void*, std::size_t) { Count(); }
-[[maybe_unused]] const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(&OnMalloc, nullptr);
+void OnFree(const volatile void*) {}  // the runtime wants both hooks
+[[maybe_unused]] const int g_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(&OnMalloc, &OnFree);
 }  // namespace
 #else
 extern "C" {

@@ -15,6 +15,3 @@ cbfnav_add_test(solvers_test
     registry_options_test.cc
   LIBS cbfnav::solvers
   LABELS solvers)
-if(CBFNAV_SANITIZE)
-  target_compile_definitions(solvers_test PRIVATE CBFNAV_SANITIZED_BUILD)
-endif()

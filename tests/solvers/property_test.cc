@@ -21,18 +21,11 @@ namespace {
 constexpr double kAgreement = 1e-6;
 
 // Ipopt takes about 2 ms per solve here, so it sees fewer one-row problems to keep the binary
-// fast. The multi-row agreement (issue 13) is on 10,000 problems for every backend, but for
-// Ipopt in the sanitizer build (its allocator makes MUMPS' megabytes per solve slow), where the
-// first 2,000 of the same sequence are checked.
+// fast. The multi-row agreement (issue 13) is on 10,000 problems for every backend (Ipopt's
+// property tests run in the Release build only: scripts/sanitize.sh skips them).
 int PaperProblemCount(const std::string& id) { return id == "ipopt" ? 1000 : 10000; }
 int GeneralProblemCount(const std::string& id) { return id == "ipopt" ? 500 : 10000; }
-int MultiRowProblemCount(const std::string& id) {
-#ifdef CBFNAV_SANITIZED_BUILD
-  if (id == "ipopt") return 2000;
-#endif
-  (void)id;
-  return 10000;
-}
+constexpr int kMultiRowProblemCount = 10000;
 
 struct Tally {
   int solved = 0;
@@ -145,11 +138,11 @@ TEST_P(PropertyTest, GeneralProblems) {
 }
 
 TEST_P(PropertyTest, MultiRowProblems) {
-  // GIVEN 10,000 (see MultiRowProblemCount) feasible problems with n = 3 and m = 2..9 rows (duplicates, scaled duplicates
+  // GIVEN 10,000 feasible problems with n = 3 and m = 2..9 rows (duplicates, scaled duplicates
   // and dependent rows among them) THEN every backend's answer is a KKT point and within 1e-6 of
   // analytic's (the dual active-set method).
   std::mt19937_64 rng(20240913);
-  const int count = MultiRowProblemCount(GetParam().id);
+  const int count = kMultiRowProblemCount;
   Tally tally;
   int rows = 0;
   for (int k = 0; k < count; ++k) {

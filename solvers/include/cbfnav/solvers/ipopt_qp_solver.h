@@ -21,8 +21,9 @@ namespace cbfnav::solvers {
 /// stop is reported kInaccurate. A feasible set without interior (a row at its sup over the box)
 /// is approached slowly by an interior point; CbfQpFilter pins such rows' coordinates first.
 ///
-/// Heap allocation: every solve allocates (Ipopt's iterate vectors, and MUMPS' factorization,
-/// 0.8 to 2.1 MB each); not for a hard real-time loop. Not thread-safe (see the registry).
+/// Heap allocation: every solve allocates (Ipopt's iterate vectors and MUMPS' factorizations,
+/// 0.8 to 2.1 MB each): about 9,500 to 19,000 blocks per solve at m = 1 to 9 in
+/// qp_backends_benchmark. Not for a hard real-time loop. Not thread-safe (see the registry).
 class IpoptQpSolver final : public QpSolver {
  public:
   static constexpr std::string_view kId = "ipopt";

@@ -33,8 +33,9 @@ namespace cbfnav::solvers {
 /// with no accuracy promise (e.g. LN_COBYLA).
 ///
 /// Heap allocation: every solve allocates (nlopt::opt::optimize copies the bounds and builds the
-/// algorithm's work arrays, ~4 blocks per solve for SLSQP; the optimality re-check sizes its
-/// workspace too). Not for a hard real-time loop; qp_backends_benchmark counts the blocks.
+/// algorithm's work arrays, and Solve()'s optimality re-check factorizes its least-squares
+/// problems): 34 to 46 blocks per solve with LD_SLSQP at m = 1 to 9 in qp_backends_benchmark.
+/// Not for a hard real-time loop.
 class NloptQpSolver final : public QpSolver {
  public:
   static constexpr std::string_view kId = "nlopt";

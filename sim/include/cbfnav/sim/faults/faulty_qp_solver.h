@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -30,6 +31,10 @@ class FaultyQpSolver final : public solvers::QpSolver {
   ~FaultyQpSolver() override;
 
   std::string_view id() const override { return inner_->id(); }
+  /// The wrapped backend's (an exact one's answers are not re-checked for optimality twice).
+  std::optional<double> optimality_tolerance() const override {
+    return inner_->optimality_tolerance();
+  }
 
   /// The simulated time of the next solves, for the failure windows.
   void set_time(double t_s) { t_s_ = t_s; }
