@@ -51,7 +51,8 @@ QpStatus AnalyticQpSolver::SolveValidated(const QpProblem& problem, Eigen::Vecto
   QpStatus status;
   if (problem.num_rows() <= 1) {
     status = SolveOneRow(problem, u);
-  } else if (problem.num_vars() == 3) {
+  } else if (problem.num_vars() == 3 &&
+             problem.num_rows() <= internal::DualActiveSet<3>::kMaxFixedRows) {
     status = rows3_->Solve(problem, options_.feasibility_tolerance, options_.max_steps, u, &taken);
   } else {
     status = rows_->Solve(problem, options_.feasibility_tolerance, options_.max_steps, u, &taken);

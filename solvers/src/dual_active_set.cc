@@ -33,7 +33,7 @@ void RotateColumns(Matrix* J, int i, int k, double c, double s) {
 
 template <int kN>
 double DualActiveSet<kN>::Slack(int k) const {
-  if (k < m_) return Vector(problem_->A.row(k).transpose()).dot(x_) - problem_->b[k];
+  if (k < m_) return rows_.col(k).dot(x_) - problem_->b[k];
   if (k < m_ + n_) return x_[k - m_] - lo_[k - m_];
   return hi_[k - m_ - n_] - x_[k - m_ - n_];
 }
@@ -42,7 +42,7 @@ template <int kN>
 double DualActiveSet<kN>::Allowance(int k) const {
   if (k < m_) {
     double magnitude = 1.0 + std::abs(problem_->b[k]);
-    for (int j = 0; j < n_; ++j) magnitude += std::abs(problem_->A(k, j) * x_[j]);
+    for (int j = 0; j < n_; ++j) magnitude += std::abs(rows_(j, k) * x_[j]);
     return tolerance_ * magnitude;
   }
   const double bound = k < m_ + n_ ? lo_[k - m_] : hi_[k - m_ - n_];
@@ -51,13 +51,13 @@ double DualActiveSet<kN>::Allowance(int k) const {
 
 template <int kN>
 double DualActiveSet<kN>::NormalSquaredNorm(int k) const {
-  return k < m_ ? Vector(problem_->A.row(k).transpose()).squaredNorm() : 1.0;
+  return k < m_ ? row_norm2_[k] : 1.0;
 }
 
 template <int kN>
 void DualActiveSet<kN>::ProjectNormal(int k) {
   if (k < m_) {
-    d_.noalias() = J_.transpose() * Vector(problem_->A.row(k).transpose());
+    d_.noalias() = J_.transpose() * rows_.col(k);
   } else if (k < m_ + n_) {
     d_ = J_.row(k - m_).transpose();
   } else {
@@ -72,12 +72,12 @@ bool DualActiveSet<kN>::PresolveRows() {
     pinned = false;
     for (int i = 0; i < m_; ++i) {
       double magnitude = 0.0;
-      const double sup = RowSupremumOverBox(problem_->A.row(i), lo_, hi_, &magnitude);
+      const double sup = RowSupremumOverBox(rows_.col(i), lo_, hi_, &magnitude);
       magnitude += 1.0 + std::abs(problem_->b[i]);  // RowAllowance's scale at that corner
       if (sup < problem_->b[i] - tolerance_ * magnitude) return false;
       if (sup > problem_->b[i]) continue;
       for (int j = 0; j < n_; ++j) {
-        const double a = problem_->A(i, j);
+        const double a = rows_(j, i);
         if (a > 0.0 && lo_[j] != hi_[j]) {
           lo_[j] = hi_[j];
           pinned = true;
@@ -125,10 +125,9 @@ int DualActiveSet<kN>::MostViolated() const {
   int worst = -1;
   double worst_score = 0.0;
   for (int i = 0; i < m_; ++i) {
-    const Vector a = problem_->A.row(i).transpose();
-    const double slack = a.dot(x_) - problem_->b[i];
+    const double slack = rows_.col(i).dot(x_) - problem_->b[i];
     if (slack >= 0.0 || slack >= -Allowance(i)) continue;
-    const double score = slack * slack / a.squaredNorm();
+    const double score = slack * slack / row_norm2_[i];
     if (score > worst_score) {
       worst_score = score;
       worst = i;
@@ -185,7 +184,10 @@ void DualActiveSet<kN>::Drop(int position) {
   for (int i = position; i < q_ - 1; ++i) {
     const double a = R_(i, i);
     const double b = R_(i + 1, i);
-    if (b == 0.0) continue;
+    if (b == 0.0) {  // already triangular here; R(i, i) is the shifted column's entry
+      inverse_diagonal_[i] = 1.0 / a;
+      continue;
+    }
     const double h = std::sqrt(a * a + b * b);
     const double inverse = 1.0 / h;
     const double c = a * inverse;
@@ -221,6 +223,13 @@ QpStatus DualActiveSet<kN>::Solve(const QpProblem& problem, double tolerance, in
       R_.resize(n_, n_);
     }
   }
+  // The rows once, contiguous (A is column-major), with their squared norms.
+  if (rows_.rows() != n_ || rows_.cols() != m_) {
+    rows_.resize(n_, m_);
+    row_norm2_.resize(m_);
+  }
+  rows_ = problem.A.transpose();
+  row_norm2_ = rows_.colwise().squaredNorm().transpose();
   lo_ = problem.lo;
   hi_ = problem.hi;
   if (!PresolveRows()) return QpStatus::kInfeasible;

@@ -30,12 +30,16 @@ namespace cbfnav::solvers::internal {
 /// every coordinate it involves onto the bound it points to, and those coordinates are pinned
 /// (lo_j = hi_j), so that the method never sees a feasible set without interior.
 ///
-/// kN = 3 (the filter's n) runs on fixed-size storage: no heap allocation. kN = Eigen::Dynamic
-/// sizes its workspace on the first solve of each n (allocating only then). The workspace is
-/// O(n^2) for any m: rows are read from the problem, never copied.
+/// kN = 3 (the filter's n) runs on fixed-size storage, up to kMaxFixedRows rows: no heap
+/// allocation. kN = Eigen::Dynamic sizes its workspace on the first solve of each (n, m)
+/// (allocating only then). The workspace is O(n^2) plus a contiguous copy of the rows.
 template <int kN>
 class DualActiveSet {
  public:
+  /// The most rows the fixed-size (kN = 3) workspace holds; AnalyticQpSolver hands larger m to
+  /// the dynamic one.
+  static constexpr int kMaxFixedRows = 32;
+
   /// kSolved, kInfeasible, or kSolverError when max_steps is reached (rounding-induced cycling,
   /// never seen). *steps receives the number of constraint additions and removals.
   /// A constraint counts as violated when it falls short by more than `tolerance` times its
@@ -47,6 +51,9 @@ class DualActiveSet {
   using Vector = Eigen::Matrix<double, kN, 1>;
   using Matrix = Eigen::Matrix<double, kN, kN>;
   using IndexVector = Eigen::Matrix<int, kN, 1>;
+  static constexpr int kMaxRows = kN == Eigen::Dynamic ? Eigen::Dynamic : kMaxFixedRows;
+  using RowMatrix = Eigen::Matrix<double, kN, Eigen::Dynamic, 0, kN, kMaxRows>;
+  using RowNorms = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
 
   // Constraint k: rows 0..m-1, then lower bounds m..m+n-1, then upper bounds m+n..m+2n-1.
   double Slack(int k) const;
@@ -72,6 +79,8 @@ class DualActiveSet {
   Vector inverse_diagonal_;  // 1 / R(i, i)
   IndexVector active_;     // their indices
   Matrix J_, R_;
+  RowMatrix rows_;     // A^T: row i of A is column i, contiguous
+  RowNorms row_norm2_;  // ||a_i||^2
 };
 
 extern template class DualActiveSet<3>;

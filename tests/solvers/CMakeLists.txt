@@ -14,4 +14,7 @@ cbfnav_add_test(solvers_test
     rechecks_test.cc
     registry_options_test.cc
   LIBS cbfnav::solvers
-  LABELS solvers)
+  LABELS solvers
+  # Ipopt's 10,000 multi-row problems take ~50 s on an idle 2-core machine, several minutes on a
+  # loaded one.
+  TIMEOUT 900)

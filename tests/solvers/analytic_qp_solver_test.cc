@@ -117,6 +117,33 @@ TEST(AnalyticQpSolver, ManyVariablesAndRowsUseTheDynamicWorkspace) {
   }
 }
 
+TEST(AnalyticQpSolver, MoreRowsThanTheFixedWorkspaceHoldsAreSolvedToo) {
+  // GIVEN a multi-row problem on n = 3 and the same rows repeated, each copy scaled by a
+  // positive factor, to more than the 32 rows the fixed-size workspace holds (the same
+  // feasible set, solved by the dynamic workspace) THEN both answers agree.
+  std::mt19937_64 rng(9);
+  AnalyticQpSolver solver;
+  for (int trial = 0; trial < 200; ++trial) {
+    const QpProblem problem = RandomMultiRowProblem(&rng);
+    const int m = problem.num_rows();
+    const int copies = 33 / m + 1;
+    QpProblem repeated(3, m * copies);
+    repeated.u_nom = problem.u_nom;
+    repeated.lo = problem.lo;
+    repeated.hi = problem.hi;
+    for (int c = 0; c < copies; ++c) {
+      const double scale = 1.0 + 0.5 * c;
+      repeated.A.middleRows(c * m, m) = scale * problem.A;
+      repeated.b.segment(c * m, m) = scale * problem.b;
+    }
+    const QpResult few = solver.Solve(problem);
+    const QpResult many = solver.Solve(repeated);
+    ASSERT_EQ(few.status, QpStatus::kSolved) << few.message;
+    ASSERT_EQ(many.status, QpStatus::kSolved) << many.message;
+    EXPECT_LE((few.u - many.u).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+  }
+}
+
 TEST(AnalyticQpSolver, MaxStepsEndsASolveThatNeedsMore) {
   std::mt19937_64 rng(7);
   const QpProblem problem = WideProblem(6, 4, &rng);

@@ -2,6 +2,8 @@
 // qp_test_support.cc) and agrees with analytic's within 1e-6: paper-shaped (m = 1), general
 // (n <= 5, m <= 3) and multi-row on the filter's n = 3 (m = 2..9).
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -19,6 +21,15 @@ namespace cbfnav::solvers::testing {
 namespace {
 
 constexpr double kAgreement = 1e-6;
+
+// This binary keeps freed memory, as a real-time control process configures glibc (and as
+// qp_backends_benchmark does): otherwise every MUMPS factorization inside Ipopt maps and faults
+// in fresh pages, which doubles the time of Ipopt's 11,500 solves here.
+[[maybe_unused]] const bool kRealTimeMalloc = [] {
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
+  return true;
+}();
 
 // Ipopt takes about 2 ms per solve here, so it sees fewer one-row problems to keep the binary
 // fast. The multi-row agreement (issue 13) is on 10,000 problems for every backend (Ipopt's

@@ -34,15 +34,16 @@ class DualActiveSet;
 /// violated constraint at a time and drops those whose multipliers would turn negative, keeping
 /// the active normals independent; duplicate rows and rows that are combinations of active rows
 /// or bounds are dropped or prove infeasibility (Farkas), rows at their sup over the box pin the
-/// coordinates they force. At most n constraints are active, so each step costs O(n (m + n)) and
-/// the workspace is O(n^2) whatever m is; the number of steps is finite (typically a few times
-/// the number of active constraints) and bounded by max_steps against rounding.
+/// coordinates they force. At most n constraints are active, so each step costs O(n (m + n));
+/// the number of steps is finite (typically a few times the number of active constraints) and
+/// bounded by max_steps against rounding.
 ///
-/// Heap allocation: none per solve for n = 3 (fixed-size storage in both methods). Other n: the
-/// closed form's breakpoint list and the active-set workspace are sized on the first solve with
-/// that n (allocating then), and reused. Solve()'s result is re-checked for feasibility like any
-/// backend's; its optimality is exact by construction and not re-checked (tests/solvers checks it
-/// against an independent KKT test and against exhaustive active-set enumeration).
+/// Heap allocation: none per solve for n = 3 with m <= 32 (fixed-size storage in both methods).
+/// Other n, or more rows: the closed form's breakpoint list and the active-set workspace (O(n^2)
+/// plus a copy of the rows) are sized on the first solve of each shape (allocating then), and
+/// reused. Solve()'s result is re-checked for feasibility like any backend's; its optimality is
+/// exact by construction and not re-checked (tests/solvers checks it against an independent KKT
+/// test and against exhaustive active-set enumeration).
 class AnalyticQpSolver final : public QpSolver {
  public:
   static constexpr std::string_view kId = "analytic";
