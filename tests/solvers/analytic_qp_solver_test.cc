@@ -1,8 +1,12 @@
-// What only the analytic backend promises: exactness in closed form for any n with m <= 1,
-// enumeration for small m > 1, and a clear kUnsupported beyond it.
+// What only the analytic backend promises: exactness for any n, in closed form for m <= 1 and by
+// the dual active-set method for m > 1, on degenerate problems too, checked against exhaustive
+// active-set enumeration (an oracle that shares no code with it) and an independent KKT test.
+// Hand-checked degenerate cases are in the shared table (known_answers.cc), run on every backend.
 
 #include <random>
+#include <sstream>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "cbfnav/solvers/analytic_qp_solver.h"
@@ -10,6 +14,8 @@
 
 namespace cbfnav::solvers::testing {
 namespace {
+
+using ::testing::HasSubstr;
 
 // n variables in [-1, 1], m rows tight at a random point of the box, u_nom far outside.
 QpProblem WideProblem(int n, int m, std::mt19937_64* rng) {
@@ -29,6 +35,15 @@ QpProblem WideProblem(int n, int m, std::mt19937_64* rng) {
   return p;
 }
 
+std::string Describe(const QpProblem& p) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "u_nom = " << p.u_nom.transpose() << "\nA =\n"
+      << p.A << "\nb = " << p.b.transpose() << "\nlo = " << p.lo.transpose()
+      << "\nhi = " << p.hi.transpose();
+  return out.str();
+}
+
 TEST(AnalyticQpSolver, OneRowIsClosedFormForManyVariables) {
   std::mt19937_64 rng(5);
   AnalyticQpSolver solver;
@@ -36,47 +51,121 @@ TEST(AnalyticQpSolver, OneRowIsClosedFormForManyVariables) {
     const QpProblem problem = WideProblem(12, 1, &rng);
     const QpResult result = solver.Solve(problem);
     ASSERT_EQ(result.status, QpStatus::kSolved) << result.message;
-    EXPECT_EQ(result.iterations, 0);  // no enumeration
+    EXPECT_EQ(result.iterations, 0);  // no active-set steps
     EXPECT_EQ(CheckKkt(problem, result.u), "") << "trial " << trial;
   }
 }
 
-TEST(AnalyticQpSolver, EnumeratesSmallMultiRowProblems) {
-  std::mt19937_64 rng(6);
+TEST(AnalyticQpSolver, SeveralRowsMatchExhaustiveEnumeration) {
+  // GIVEN degenerate multi-row problems (rows at their sup, duplicates, dependent rows, zero
+  // rows, fixed coordinates, joint infeasibility) WHEN solved by the dual active-set method and by
+  // enumerating all 3^n 2^m active sets THEN both agree on feasibility and on u within 1e-9.
+  std::mt19937_64 rng(13);
   AnalyticQpSolver solver;
-  const QpProblem problem = WideProblem(8, 2, &rng);  // 3^8 * 2^2 = 26244 candidates
-  const QpResult result = solver.Solve(problem);
-  ASSERT_EQ(result.status, QpStatus::kSolved) << result.message;
-  EXPECT_GT(result.iterations, 0);  // candidates examined
-  EXPECT_EQ(CheckKkt(problem, result.u), "");
+  int solved = 0;
+  int infeasible = 0;
+  int stepped = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const QpProblem problem = RandomDegenerateProblem(&rng);
+    Eigen::VectorXd expected;
+    const QpStatus expected_status = SolveByEnumeration(problem, &expected);
+    const QpResult result = solver.Solve(problem);
+    ASSERT_EQ(result.status, expected_status)
+        << "trial " << trial << ": " << result.message << "\n" << Describe(problem);
+    if (expected_status != QpStatus::kSolved) {
+      ++infeasible;
+      continue;
+    }
+    ++solved;
+    stepped += result.iterations > 0;
+    ASSERT_LE((result.u - expected).cwiseAbs().maxCoeff(), 1e-9)
+        << "trial " << trial << ": u = " << result.u.transpose()
+        << ", enumeration: " << expected.transpose() << "\n" << Describe(problem);
+    EXPECT_EQ(CheckKkt(problem, result.u), "") << "trial " << trial;
+  }
+  // The mix the generator promises, so that neither branch is vacuous.
+  EXPECT_GT(solved, 5000);
+  EXPECT_GT(infeasible, 2000);
+  EXPECT_GT(stepped, 2500);
+  RecordProperty("solved", solved);
+  RecordProperty("infeasible", infeasible);
 }
 
-TEST(AnalyticQpSolver, AnswersUnsupportedBeyondTheEnumerationLimit) {
-  std::mt19937_64 rng(7);
-  const QpProblem problem = WideProblem(10, 2, &rng);  // 3^10 * 2^2 = 236196 > 100000
+TEST(AnalyticQpSolver, FilterShapedRowsMatchExhaustiveEnumeration) {
+  std::mt19937_64 rng(14);
   AnalyticQpSolver solver;
-  const QpResult result = solver.Solve(problem);
-  EXPECT_EQ(result.status, QpStatus::kUnsupported);
-  EXPECT_NE(result.message.find("max_active_sets = 100000"), std::string::npos) << result.message;
+  for (int trial = 0; trial < 5000; ++trial) {
+    QpProblem problem = RandomMultiRowProblem(&rng);
+    if (problem.num_rows() > 6) continue;  // 3^3 2^9 candidates would make this slow
+    Eigen::VectorXd expected;
+    ASSERT_EQ(SolveByEnumeration(problem, &expected), QpStatus::kSolved) << Describe(problem);
+    const QpResult result = solver.Solve(problem);
+    ASSERT_EQ(result.status, QpStatus::kSolved) << result.message << "\n" << Describe(problem);
+    ASSERT_LE((result.u - expected).cwiseAbs().maxCoeff(), 1e-9) << Describe(problem);
+  }
+}
 
+TEST(AnalyticQpSolver, ManyVariablesAndRowsUseTheDynamicWorkspace) {
+  std::mt19937_64 rng(6);
+  AnalyticQpSolver solver;
+  for (int trial = 0; trial < 100; ++trial) {
+    const QpProblem problem = WideProblem(10, 6, &rng);
+    const QpResult result = solver.Solve(problem);
+    ASSERT_EQ(result.status, QpStatus::kSolved) << result.message;
+    EXPECT_GT(result.iterations, 0);  // active-set steps
+    EXPECT_EQ(CheckKkt(problem, result.u), "") << "trial " << trial;
+  }
+}
+
+TEST(AnalyticQpSolver, MoreRowsThanTheFixedWorkspaceHoldsAreSolvedToo) {
+  // GIVEN a multi-row problem on n = 3 and the same rows repeated, each copy scaled by a
+  // positive factor, to more than the 32 rows the fixed-size workspace holds (the same
+  // feasible set, solved by the dynamic workspace) THEN both answers agree.
+  std::mt19937_64 rng(9);
+  AnalyticQpSolver solver;
+  for (int trial = 0; trial < 200; ++trial) {
+    const QpProblem problem = RandomMultiRowProblem(&rng);
+    const int m = problem.num_rows();
+    const int copies = 33 / m + 1;
+    QpProblem repeated(3, m * copies);
+    repeated.u_nom = problem.u_nom;
+    repeated.lo = problem.lo;
+    repeated.hi = problem.hi;
+    for (int c = 0; c < copies; ++c) {
+      const double scale = 1.0 + 0.5 * c;
+      repeated.A.middleRows(c * m, m) = scale * problem.A;
+      repeated.b.segment(c * m, m) = scale * problem.b;
+    }
+    const QpResult few = solver.Solve(problem);
+    const QpResult many = solver.Solve(repeated);
+    ASSERT_EQ(few.status, QpStatus::kSolved) << few.message;
+    ASSERT_EQ(many.status, QpStatus::kSolved) << many.message;
+    EXPECT_LE((few.u - many.u).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+  }
+}
+
+TEST(AnalyticQpSolver, MaxStepsEndsASolveThatNeedsMore) {
+  std::mt19937_64 rng(7);
+  const QpProblem problem = WideProblem(6, 4, &rng);
   AnalyticQpSolver::Options options;
-  options.max_active_sets = 300000;
-  AnalyticQpSolver patient(options);
-  const QpResult solved = patient.Solve(problem);
-  ASSERT_EQ(solved.status, QpStatus::kSolved) << solved.message;
-  EXPECT_EQ(CheckKkt(problem, solved.u), "");
+  options.max_steps = 1;
+  const QpResult result = AnalyticQpSolver(options).Solve(problem);
+  EXPECT_EQ(result.status, QpStatus::kSolverError);
+  EXPECT_THAT(result.message, HasSubstr("max_steps = 1"));
+  ASSERT_EQ(AnalyticQpSolver().Solve(problem).status, QpStatus::kSolved);
 }
 
 TEST(AnalyticQpSolver, SolveValidatedIsWhatSolveWraps) {
   std::mt19937_64 rng(8);
   AnalyticQpSolver solver;
-  for (int trial = 0; trial < 200; ++trial) {
-    // Paper-shaped (the closed form) and general (m > 1: the enumeration).
-    const QpProblem problem =
-        trial % 2 == 0 ? RandomPaperProblem(&rng) : RandomGeneralProblem(&rng);
+  for (int trial = 0; trial < 300; ++trial) {
+    // Paper-shaped (the closed form) and multi-row (the dual active-set method).
+    const QpProblem problem = trial % 3 == 0   ? RandomPaperProblem(&rng)
+                              : trial % 3 == 1 ? RandomGeneralProblem(&rng)
+                                               : RandomMultiRowProblem(&rng);
     const QpResult wrapped = solver.Solve(problem);
     Eigen::VectorXd u(problem.num_vars());
-    const QpStatus status = solver.SolveValidated(problem, &u);  // no candidate count asked
+    const QpStatus status = solver.SolveValidated(problem, &u);  // no step count asked
     ASSERT_EQ(status, wrapped.status);
     if (status == QpStatus::kSolved) {
       EXPECT_LE((u - wrapped.u).cwiseAbs().maxCoeff(), 1e-15);
@@ -94,6 +183,10 @@ TEST(AnalyticQpSolver, InfeasibleMessageSaysWhy) {
   const QpResult result = AnalyticQpSolver().Solve(p);
   EXPECT_EQ(result.status, QpStatus::kInfeasible);
   EXPECT_EQ(result.message, "no u in the box satisfies A u >= b");
+}
+
+TEST(AnalyticQpSolver, IsExactSoItsOptimalityIsNotReChecked) {
+  EXPECT_FALSE(AnalyticQpSolver().optimality_tolerance().has_value());
 }
 
 }  // namespace

@@ -26,7 +26,10 @@ TEST_P(KnownAnswerTest, MatchesTheHandDerivedOptimum) {
 
   EXPECT_EQ(result.solver_id, config.id);
   if (!config.handles_multiple_rows && known.problem.num_rows() > 1) {
-    EXPECT_EQ(result.status, QpStatus::kUnsupported) << result.message;
+    // A single unreachable row is certified before the shape is looked at.
+    const bool certified = known.status == QpStatus::kInfeasible && known.single_row_certificate;
+    EXPECT_EQ(result.status, certified ? QpStatus::kInfeasible : QpStatus::kUnsupported)
+        << result.message;
     EXPECT_FALSE(result.message.empty());
     return;
   }
@@ -35,6 +38,12 @@ TEST_P(KnownAnswerTest, MatchesTheHandDerivedOptimum) {
     if (known.single_row_certificate || config.certifies_joint_infeasibility) {
       EXPECT_EQ(result.status, QpStatus::kInfeasible) << result.message;
     }
+    EXPECT_FALSE(result.message.empty());
+    return;
+  }
+  if (known.without_interior && !config.solves_without_interior &&
+      result.status != QpStatus::kSolved) {
+    // Allowed to decline (CbfQpFilter pins such rows first), with a reason, never to be wrong.
     EXPECT_FALSE(result.message.empty());
     return;
   }
