@@ -10,7 +10,8 @@ set(fuzz_libs_fuzz_qp_json cbfnav::solvers)
 # libraries would slow every other test of the sanitizer build that shares these objects.
 if(CBFNAV_FUZZ)
   foreach(source plant/yaml_fields.cc plant/sim_config.cc mission/mission_config.cc
-                 campaign/campaign.cc faults/fault_spec.cc)
+                 campaign/campaign_config.cc campaign/campaign_spec.cc
+                 faults/fault_spec.cc)
     if(EXISTS ${PROJECT_SOURCE_DIR}/sim/src/${source})
       set_source_files_properties(${PROJECT_SOURCE_DIR}/sim/src/${source} TARGET_DIRECTORY cbfnav_sim
                                   PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)

@@ -1,2 +1,11 @@
+# Monte Carlo campaigns (docs/montecarlo.md), one file per part: the spec and its file, the
+# sampling of a run, the judge, the runner, the statistics and runs.csv.
 target_sources(cbfnav_sim PRIVATE
-  campaign.cc)
+  campaign_config.cc
+  campaign_spec.cc
+  judge.cc
+  run_outcome.cc
+  runner.cc
+  runs_csv.cc
+  sampling.cc
+  statistics.cc)

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace cbfnav::sim {
+
+/// What one run sampled (besides the spec's fixed choices).
+struct SampledInputs {
+  std::uint64_t seed = 0;        ///< the run's scenario seed (wind, IMU, sensors)
+  double wind_speed_mps = 0.0;
+  double wind_direction_rad = 0.0;
+  double mass_scale = 1.0, inertia_scale = 1.0, drag_scale = 1.0;
+  double noise_sigma_dn = 0.0;
+  double latency_s = 0.0;
+  Eigen::Vector2d target_offset_W_m = Eigen::Vector2d::Zero();
+  double target_yaw_offset_rad = 0.0;
+  Eigen::Vector2d start_xy_W_m = Eigen::Vector2d::Zero();
+  // What the run used (sampled, or the mission's value when the spec leaves it unset). Older
+  // runs.csv files without these columns read back the CameraSensingParams defaults.
+  double exposure_s = 0.0;
+  double optics_blur_px = 0.5;
+  double focal_length_error = 0.0;
+  Eigen::Vector2d principal_point_offset_px = Eigen::Vector2d::Zero();   ///< true - believed
+  Eigen::Vector3d camera_position_error_D_m = Eigen::Vector3d::Zero();  ///< true - believed p_D^C
+  /// Rotation vector of the true mount relative to the believed one, in D:
+  /// R_D_Copt(true) = Exp(this) R_D_Copt(believed).
+  Eigen::Vector3d camera_rotation_error_D_rad = Eigen::Vector3d::Zero();
+  double frame_drop_probability = 0.0;
+
+  bool operator==(const SampledInputs&) const = default;
+};
+
+/// The phases whose barrier minima and times a run records, in mission order.
+inline constexpr const char* kBarrierVPhases[] = {"takeoff", "ascending"};
+inline constexpr const char* kBarrierDPhases[] = {"approaching", "landing"};
+inline constexpr const char* kTimedPhases[] = {"takeoff", "ascending", "approaching", "landing",
+                                               "touchdown"};
+
+/// One run of a campaign: its inputs, what happened and why it failed (empty when it succeeded).
+struct RunOutcome {
+  int index = 0;
+  SampledInputs inputs;
+  std::string outcome;             ///< MissionResult::outcome, or "error" when it threw
+  bool success = false;
+  std::string cause;               ///< timeout, crashed, landed_off_target, not_landed,
+                                   ///< barrier_violation, landing_error, error
+  double landing_error_m = 0.0, touchdown_speed_mps = 0.0, mission_time_s = 0.0;
+  std::map<std::string, double> min_h;     ///< "h_v_takeoff", "h_d_landing", ... (true state)
+  std::map<std::string, double> phase_time_s;
+  double wall_time_s = 0.0;        ///< not written to CSV: it differs between identical runs
+
+  bool operator==(const RunOutcome& other) const;  ///< all but wall_time_s
+};
+
+}  // namespace cbfnav::sim

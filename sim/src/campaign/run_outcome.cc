@@ -1,0 +1,28 @@
+#include "cbfnav/sim/campaign/run_outcome.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cbfnav::sim {
+namespace {
+
+bool Same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+bool SameMap(const std::map<std::string, double>& a, const std::map<std::string, double>& b) {
+  return a.size() == b.size() &&
+         std::equal(a.begin(), a.end(), b.begin(), [](const auto& x, const auto& y) {
+           return x.first == y.first && Same(x.second, y.second);
+         });
+}
+
+}  // namespace
+
+bool RunOutcome::operator==(const RunOutcome& o) const {
+  return index == o.index && inputs == o.inputs && outcome == o.outcome && success == o.success &&
+         cause == o.cause && Same(landing_error_m, o.landing_error_m) &&
+         Same(touchdown_speed_mps, o.touchdown_speed_mps) &&
+         Same(mission_time_s, o.mission_time_s) && SameMap(min_h, o.min_h) &&
+         SameMap(phase_time_s, o.phase_time_s);
+}
+
+}  // namespace cbfnav::sim
