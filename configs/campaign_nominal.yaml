@@ -32,4 +32,4 @@ campaign:
   start_offset_m: 0.05               # the start anywhere within 5 cm of the base's centre
   max_time_s: 120
   landing_tolerance_m: 0.02
-  barrier_margin: 0.05               # fail when a true h_v or h_d falls below -0.05
+  barrier_margin: 0.05               # fail when a true h_v (ascending) or h_d (landing) < -0.05

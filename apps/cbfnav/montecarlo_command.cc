@@ -1,132 +1,41 @@
 #include "montecarlo_command.h"
 
+#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <optional>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
-#include <nlohmann/json.hpp>
-
+#include "campaign_output.h"
+#include "campaign_workers.h"
 #include "cbfnav/sim/campaign/campaign.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
-#include "mission_output.h"
+#include "shard_manifest.h"
 
 namespace cbfnav::app {
 namespace {
-
-// NaN (a phase never entered, no landing) becomes null: JSON has no NaN.
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-nlohmann::json CampaignSummaryJson(const sim::CampaignSummary& s, const std::string& source) {
-  nlohmann::json j;
-  j["source"] = source;
-  j["runs"] = s.runs;
-  j["successes"] = s.successes;
-  j["success_rate"] = s.success_rate;
-  j["success_rate_ci95"] = {{"method", "wilson"}, {"low", s.success_ci95.low},
-                            {"high", s.success_ci95.high}};
-  j["landing_error_m"] = {{"runs_touched_down", s.landed},
-                          {"p50", Number(s.landing_error_p50_m)},
-                          {"p90", Number(s.landing_error_p90_m)},
-                          {"p99", Number(s.landing_error_p99_m)},
-                          {"max", Number(s.landing_error_max_m)}};
-  nlohmann::json worst = nlohmann::json::object();
-  for (const auto& [key, w] : s.worst_min_h) worst[key] = {{"min", w.value}, {"run", w.run}};
-  j["worst_min_h_true"] = worst;
-  nlohmann::json times = nlohmann::json::object();
-  for (const auto& [phase, t] : s.mean_phase_time_s) times[phase] = t;
-  j["mean_phase_time_s"] = times;
-  j["failure_causes"] = s.failure_causes;
-  return j;
-}
-
-// Re-flies the worst runs (each run's inputs come from its index alone, so this is the
-// campaign's run bit for bit, which is checked) and writes their trajectories into
-// out_dir/worst_runs/run_<index>.csv for the worst-runs figure. False when a file failed.
-bool WriteWorstTrajectories(const std::vector<sim::RunOutcome>& runs,
-                            const sim::CampaignConfig& config, const std::string& out_dir,
-                            const MonteCarloCommand& o) {
-  const std::vector<int> worst = sim::WorstRuns(runs, o.worst_runs);
-  std::map<int, const sim::RunOutcome*> by_index;
-  for (const sim::RunOutcome& r : runs) by_index[r.index] = &r;
-  std::vector<sim::MissionResult> results;
-  const std::vector<sim::RunOutcome> again =
-      sim::RunCampaign(config.base, config.spec, worst, o.jobs, {}, &results);
-  const std::filesystem::path dir = std::filesystem::path(out_dir) / "worst_runs";
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);  // no stale trajectories of an earlier campaign
-  std::filesystem::create_directories(dir, ec);
-  for (std::size_t k = 0; k < again.size(); ++k) {
-    const int index = again[k].index;
-    if (!(again[k] == *by_index.at(index))) {
-      std::cerr << "cbfnav montecarlo: run " << index << " re-flown is not the run in runs.csv "
-                << "(another config, seed or sensing?); its trajectory is not written\n";
-      continue;
-    }
-    try {
-      WriteTrajectoryCsv(results[k], (dir / ("run_" + std::to_string(index) + ".csv")).string());
-    } catch (const std::exception& e) {
-      std::cerr << "cbfnav montecarlo: " << e.what() << "\n";
-      return false;
-    }
-  }
-  return true;
-}
-
-// Writes runs.csv and summary.json into out_dir, then (unless told not to) re-flies the worst
-// runs when the campaign's config is known and draws the figures.
-int WriteCampaign(const std::vector<sim::RunOutcome>& runs, const std::string& out_dir,
-                  const std::string& source, const MonteCarloCommand& o,
-                  const sim::CampaignConfig* config) {
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  std::ofstream csv(out_dir + "/runs.csv");
-  sim::WriteRunsCsv(runs, csv);
-  csv.close();  // the figure script reads it
-  const sim::CampaignSummary summary = sim::Summarize(runs);
-  std::ofstream(out_dir + "/summary.json") << CampaignSummaryJson(summary, source).dump(2) << "\n";
-  if (ec || csv.fail()) {
-    std::cerr << "cbfnav montecarlo: cannot write " << out_dir << "/runs.csv\n";
-    return 3;
-  }
-  if (!o.quiet) {
-    std::printf("%d runs, %d succeeded: %.2f %% (Wilson 95 %%: %.2f-%.2f %%); landing error "
-                "p50 %.4f p90 %.4f p99 %.4f max %.4f m\nwrote %s/runs.csv, %s/summary.json\n",
-                summary.runs, summary.successes, 100 * summary.success_rate,
-                100 * summary.success_ci95.low, 100 * summary.success_ci95.high,
-                summary.landing_error_p50_m, summary.landing_error_p90_m,
-                summary.landing_error_p99_m, summary.landing_error_max_m, out_dir.c_str(),
-                out_dir.c_str());
-  }
-  if (o.plots && config != nullptr && o.worst_runs > 0) {
-    if (!WriteWorstTrajectories(runs, *config, out_dir, o)) return 3;
-  }
-  if (o.plots) {
-    // Debian's interpreter has Debian's matplotlib even when another python3 is first on PATH.
-    const std::string python =
-        std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string command = python + " \"" + CBFNAV_SOURCE_DIR +
-                                "/scripts/plot_campaign.py\" \"" + out_dir + "\"";
-    if (std::system(command.c_str()) != 0) {
-      std::cerr << "cbfnav montecarlo: the figure script failed (" << command << ")\n";
-      return 3;
-    }
-    if (!o.quiet) std::printf("figures: %s/figures/*.png\n", out_dir.c_str());
-  }
-  return 0;
-}
 
 bool AllSucceeded(const std::vector<sim::RunOutcome>& runs) {
   for (const auto& r : runs) {
     if (!r.success) return false;
   }
   return true;
+}
+
+// "i/n" with 0 <= i < n; throws std::invalid_argument naming the option.
+std::pair<int, int> ParsePart(const std::string& option, const std::string& text) {
+  int part = 0, parts = 1;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> part >> slash >> parts) || slash != '/' || !in.eof() || parts < 1 || part < 0 ||
+      part >= parts) {
+    throw std::invalid_argument(option + " " + text + ": expected i/n with 0 <= i < n");
+  }
+  return {part, parts};
 }
 
 // The campaign file with the command line's overrides.
@@ -142,26 +51,40 @@ sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
   return config;
 }
 
+// The options that make a worker load exactly this campaign and shard.
+std::vector<std::string> WorkerArguments(const MonteCarloCommand& o,
+                                         const sim::CampaignConfig& config, int shard,
+                                         int shards) {
+  return {"--config",  o.config,
+          "--runs",    std::to_string(config.spec.runs),
+          "--seed",    std::to_string(config.spec.seed),
+          "--sensing", std::string(sim::ToString(config.base.sensing)),
+          "--backend", config.base.filter_options.backend,
+          "--shard",   std::to_string(shard) + "/" + std::to_string(shards),
+          "--quiet",   "--no-plots"};
+}
+
 int RunCampaignCommand(const MonteCarloCommand& o) {
   sim::CampaignConfig config;
   int shard = 0, shards = 1;
+  std::optional<std::pair<int, int>> worker;
+  bool threads = true;
+  sim::ShardIdentity identity;
   try {
     config = LoadConfig(o);
-    if (!o.shard.empty()) {
-      char slash = 0;
-      std::istringstream in(o.shard);
-      if (!(in >> shard >> slash >> shards) || slash != '/' || !in.eof() || shards < 1 ||
-          shard < 0 || shard >= shards) {
-        throw std::invalid_argument("--shard " + o.shard + ": expected i/n with 0 <= i < n");
-      }
-    }
+    if (!o.shard.empty()) std::tie(shard, shards) = ParsePart("--shard", o.shard);
+    if (!o.worker.empty()) worker = ParsePart("--worker", o.worker);
     // A bad base scenario is an input error, not 500 failed runs.
     sim::MissionSimulation check(config.base);
+    threads = sim::IsThreadSafe(config.base);
+    identity = IdentityOf(o.config, config, shard, shards);
   } catch (const std::exception& e) {
     std::cerr << "cbfnav montecarlo: " << e.what() << "\n";
     return 2;
   }
   const std::vector<int> indices = sim::ShardIndices(config.spec.runs, shard, shards);
+  if (worker) return RunWorker(config, WorkerIndices(indices, worker->first, worker->second));
+
   const auto start = std::chrono::steady_clock::now();
   const auto progress = [&](int done, int total) {
     if (o.quiet) return;
@@ -169,47 +92,87 @@ int RunCampaignCommand(const MonteCarloCommand& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "\r[%6.1f s] %d/%d runs", wall, done, total);
   };
-  const std::vector<sim::RunOutcome> runs =
-      sim::RunCampaign(config.base, config.spec, indices, o.jobs, progress);
+  // A backend that is not thread-safe flies in worker processes (docs/montecarlo.md).
+  const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(indices.size())));
+  const bool processes = !threads && jobs > 1;
+  std::vector<sim::RunOutcome> runs;
+  try {
+    runs = processes ? FlyInWorkers(WorkerArguments(o, config, shard, shards), indices, jobs,
+                                    progress)
+                     : sim::RunCampaign(config.base, config.spec, indices, jobs, progress);
+  } catch (const std::exception& e) {
+    std::cerr << "\ncbfnav montecarlo: " << e.what() << "\n";
+    return 3;
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!o.quiet) {
     std::fprintf(stderr, "\n");
-    std::printf("shard %d/%d of %d runs, %s sensing, %d jobs: %.2f s wall\n", shard, shards,
-                config.spec.runs, std::string(sim::ToString(config.base.sensing)).c_str(), o.jobs,
-                wall);
+    std::printf("shard %d/%d of %d runs, %s sensing, %s backend, %d %s: %.2f s wall\n", shard,
+                shards, config.spec.runs, std::string(sim::ToString(config.base.sensing)).c_str(),
+                config.base.filter_options.backend.c_str(), jobs,
+                processes ? "worker processes (a backend is not thread-safe)" : "threads", wall);
   }
-  if (const int status = WriteCampaign(runs, o.out, o.config, o, &config); status != 0) {
+  if (const int status = WriteCampaign(runs, o.out, o.config, identity, o, &config);
+      status != 0) {
     return status;
   }
   return AllSucceeded(runs) ? 0 : 1;
 }
 
+// The shards' folders read back: identity and runs. Throws std::invalid_argument.
+std::vector<sim::ShardFolder> ReadShards(const std::vector<std::string>& folders) {
+  std::vector<sim::ShardFolder> shards;
+  for (const std::string& folder : folders) {
+    sim::ShardFolder s;
+    s.folder = folder;
+    s.identity = ReadShardManifest(folder);
+    const std::string path = folder + "/runs.csv";
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument(path + ": cannot open");
+    s.runs = sim::ReadRunsCsv(in, path);
+    shards.push_back(std::move(s));
+  }
+  return shards;
+}
+
 int RunMerge(const MonteCarloCommand& o) {
-  std::map<int, sim::RunOutcome> by_index;
+  std::vector<sim::RunOutcome> runs;
   std::optional<sim::CampaignConfig> config;
+  sim::ShardIdentity identity;
   try {
-    if (!o.config.empty()) config = LoadConfig(o);
-    for (const std::string& dir : o.merge_inputs) {
-      const std::string path = dir + "/runs.csv";
-      std::ifstream in(path);
-      if (!in) throw std::invalid_argument(path + ": cannot open");
-      for (sim::RunOutcome& r : sim::ReadRunsCsv(in, path)) {
-        const int index = r.index;
-        if (!by_index.emplace(index, std::move(r)).second) {
-          throw std::invalid_argument(path + ": run " + std::to_string(index) +
-                                      " is also in an earlier shard");
-        }
-      }
+    const std::vector<sim::ShardFolder> shards = ReadShards(o.merge_inputs);
+    if (const std::string why = sim::CheckShards(shards); !why.empty()) {
+      throw std::invalid_argument(why);
     }
+    identity = shards.front().identity;
+    identity.shard = 0;
+    identity.shards = 1;
+    if (!o.config.empty()) {
+      // Re-fly the worst runs of exactly this campaign: the shards' file, with their overrides.
+      config = sim::LoadCampaignConfig(o.config);
+      const sim::ShardIdentity given = IdentityOf(o.config, *config, 0, 1);
+      if (given.campaign_sha256 != identity.campaign_sha256 ||
+          given.mission_sha256 != identity.mission_sha256) {
+        throw std::invalid_argument("--config " + o.config + ": not the shards' campaign (" +
+                                    identity.campaign_file + ") or mission file: their "
+                                    "content differs (sha256)");
+      }
+      config->spec.seed = identity.seed;
+      config->spec.runs = identity.runs;
+      config->base.sensing =
+          identity.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
+      config->base.filter_options.backend = identity.backend;
+    }
+    for (const sim::ShardFolder& s : shards) runs.insert(runs.end(), s.runs.begin(), s.runs.end());
   } catch (const std::exception& e) {
     std::cerr << "cbfnav montecarlo merge: " << e.what() << "\n";
     return 2;
   }
-  std::vector<sim::RunOutcome> runs;
-  for (auto& [index, r] : by_index) runs.push_back(std::move(r));
+  std::sort(runs.begin(), runs.end(),
+            [](const sim::RunOutcome& a, const sim::RunOutcome& b) { return a.index < b.index; });
   const sim::CampaignConfig* refly = config ? &*config : nullptr;
-  if (const int status = WriteCampaign(runs, o.out, "merge", o, refly); status != 0) {
+  if (const int status = WriteCampaign(runs, o.out, "merge", identity, o, refly); status != 0) {
     return status;
   }
   return AllSucceeded(runs) ? 0 : 1;
@@ -224,7 +187,8 @@ void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* o) {
       ->check(CLI::ExistingFile);
   mc->add_option("--runs", o->runs, "Number of runs (overrides the config)")
       ->check(CLI::PositiveNumber);
-  mc->add_option("--jobs", o->jobs, "Parallel runs (threads)")
+  mc->add_option("--jobs", o->jobs,
+                 "Parallel runs (threads; worker processes for a backend that is not thread-safe)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   mc->add_option("--out", o->out, "Output folder")->capture_default_str();
@@ -241,6 +205,8 @@ void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* o) {
                  "Re-fly this many worst runs for the trajectory figure (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  // Internal: the app re-runs itself as worker k of J (campaign_workers.h).
+  mc->add_option("--worker", o->worker)->group("");
   CLI::App* merge =
       mc->add_subcommand("merge", "Combine shards' runs.csv into one and recompute the summary");
   merge->add_option("--out", o->out, "Output folder")->required();

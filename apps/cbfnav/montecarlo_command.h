@@ -20,6 +20,7 @@ struct MonteCarloCommand {
   bool plots = true;
   bool quiet = false;
   int worst_runs = 6;   ///< re-flown for the trajectory figure
+  std::string worker;   ///< "k/J": this process is worker k of J (internal, campaign_workers.h)
   std::vector<std::string> merge_inputs;  ///< `merge`: the shards' folders
 };
 
@@ -27,7 +28,8 @@ struct MonteCarloCommand {
 void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* options);
 
 /// Runs whichever of the two was parsed. Exit codes: 0 every run succeeded, 1 some run failed,
-/// 2 bad input, 3 output not written.
+/// 2 bad input (merge: shards missing, doubled or mixed), 3 output not written (or a worker
+/// process failed).
 int RunMonteCarlo(const CLI::App& app, const MonteCarloCommand& options);
 
 }  // namespace cbfnav::app

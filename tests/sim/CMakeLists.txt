@@ -9,9 +9,13 @@ cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::
 target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cbfnav_add_test(mission_config_test SOURCES mission_config_test.cc LIBS cbfnav::sim)
 target_compile_definitions(mission_config_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Monte Carlo campaigns (issue 6).
-cbfnav_add_test(campaign_test SOURCES campaign_test.cc LIBS cbfnav::sim)
-target_compile_definitions(campaign_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Monte Carlo campaigns (issues 6, 10): sampling, shards and runs.csv; the judge; the campaign on
+# threads (also built under ThreadSanitizer, scripts/tsan.sh); the markers-in-view projection.
+foreach(name campaign_test campaign_judge_test campaign_threads_test campaign_shards_test
+             marker_visibility_test)
+  cbfnav_add_test(${name} SOURCES ${name}.cc LIBS cbfnav::sim)
+  target_compile_definitions(${name} PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
 # Injected faults and the behaviour they get (issue 6, docs/faults.md).
 foreach(name fault_injection_test fault_mission_test)
   cbfnav_add_test(${name} SOURCES ${name}.cc LIBS cbfnav::sim)

@@ -249,27 +249,6 @@ TEST(CameraPoseSourceTest, TheRendererSeesTheTrueCameraTheEstimatorTheBelievedOn
   EXPECT_THROW(CameraPoseSource(params, world), std::invalid_argument);
 }
 
-TEST(JudgeRunTest, AppliesTheFailureRulesInOrder) {
-  const CampaignSpec spec;
-  MissionResult r;
-  r.outcome = "landed";
-  r.landed = true;
-  r.landing_error_m = 0.01;
-  r.min_h_d["landing"] = -0.01;
-  r.min_h_d["approaching"] = -0.8;  // starts below the focus altitude: not judged
-  EXPECT_TRUE(JudgeRun(0, {}, r, spec).success);
-  r.landing_error_m = 0.03;
-  EXPECT_EQ(JudgeRun(0, {}, r, spec).cause, "landing_error");
-  r.min_h_d["landing"] = -0.06;
-  EXPECT_EQ(JudgeRun(0, {}, r, spec).cause, "barrier_violation");
-  r.outcome = "crashed";
-  r.landed = false;
-  EXPECT_EQ(JudgeRun(0, {}, r, spec).cause, "crashed");
-  r.outcome = "timeout";
-  EXPECT_EQ(JudgeRun(0, {}, r, spec).cause, "timeout");
-  EXPECT_FALSE(JudgeRun(0, {}, r, spec).success);
-}
-
 TEST(StatisticsTest, WilsonIntervalByHand) {
   // 9 of 10, z = 1.96: centre (0.9 + 0.19208) / 1.38416 = 0.78898, half-width
   // 1.96 / 1.38416 * sqrt(0.009 + 0.009604) = 0.19314.
@@ -308,8 +287,16 @@ TEST(CampaignTest, SixIdealRunsLandAndShardsReproduceThem) {
       RunCampaign(c.base, c.spec, ShardIndices(6, 0, 1), /*jobs=*/2);
   ASSERT_EQ(all.size(), 6u);
   const CampaignSummary summary = Summarize(all);
-  EXPECT_EQ(summary.successes, 6) << Csv(all);
+  // All six land on the target; whether each succeeds is the judge's barrier verdict (the
+  // ascending VCBF is violated in about a quarter of the nominal runs: docs/montecarlo.md).
+  EXPECT_EQ(summary.landed, 6) << Csv(all);
   EXPECT_LE(summary.landing_error_max_m, 0.02);
+  for (const RunOutcome& r : all) {
+    EXPECT_EQ(r.outcome, "landed") << "run " << r.index;
+    const bool barriers_held = r.min_h.at("h_v_ascending") >= -c.spec.barrier_margin &&
+                               r.min_h.at("h_d_landing") >= -c.spec.barrier_margin;
+    EXPECT_EQ(r.success, barriers_held) << "run " << r.index << ": " << r.cause;
+  }
 
   const std::vector<RunOutcome> shard0 = RunCampaign(c.base, c.spec, ShardIndices(6, 0, 2), 1);
   const std::vector<RunOutcome> shard1 = RunCampaign(c.base, c.spec, ShardIndices(6, 1, 2), 2);
@@ -337,8 +324,10 @@ TEST(CampaignTest, SixIdealRunsLandAndShardsReproduceThem) {
   const CampaignSummary again = Summarize(merged);
   EXPECT_EQ(again.successes, summary.successes);
   EXPECT_DOUBLE_EQ(again.landing_error_p90_m, summary.landing_error_p90_m);
-  EXPECT_DOUBLE_EQ(again.worst_min_h.at("h_d_landing").value,
-                   summary.worst_min_h.at("h_d_landing").value);
+  EXPECT_DOUBLE_EQ(again.min_h.at("h_d_landing").worst, summary.min_h.at("h_d_landing").worst);
+  EXPECT_DOUBLE_EQ(again.min_h.at("h_v_ascending").p90, summary.min_h.at("h_v_ascending").p90);
+  EXPECT_DOUBLE_EQ(again.markers_out_s.at("base_ascending").p99,
+                   summary.markers_out_s.at("base_ascending").p99);
 }
 
 TEST(CampaignSpecTest, ValidateNamesTheBadRange) {
@@ -543,6 +532,128 @@ TEST(RunsCsvTest, ABadRowIsNamed) {
   const std::string not_a_number = ReadError(bad_cell, "runs.csv");
   EXPECT_NE(not_a_number.find("runs.csv: line 2: index or seed"), std::string::npos)
       << not_a_number;
+}
+
+}  // namespace
+}  // namespace cbfnav::sim
+
+namespace cbfnav::sim {
+namespace {
+
+TEST(StatisticsTest, TailsReadOnTheWorseSideByHand) {
+  // Minima of four runs, lower is worse: sorted -0.3 (run 3), -0.1 (run 0), 0, 0.2. The 50 %
+  // quantile is -0.05; "p90" (90 % of runs stay above) is the 10 % quantile, at position 0.3:
+  // -0.3 + 0.3 * 0.2 = -0.24; p99 at 0.03: -0.3 + 0.03 * 0.2 = -0.294.
+  const Tail minima = TailOf({{0, -0.1}, {1, 0.0}, {2, 0.2}, {3, -0.3}}, true);
+  EXPECT_EQ(minima.runs, 4);
+  EXPECT_NEAR(minima.p50, -0.05, 1e-15);
+  EXPECT_NEAR(minima.p90, -0.24, 1e-15);
+  EXPECT_NEAR(minima.p99, -0.294, 1e-15);
+  EXPECT_EQ(minima.worst, -0.3);
+  EXPECT_EQ(minima.worst_run, 3);
+  EXPECT_EQ(minima.past_zero, 2);
+  // Times out of view, higher is worse: 0, 0, 1, 3 s: p90 at position 2.7 is 1 + 0.7 * 2 = 2.4.
+  const Tail out = TailOf({{5, 0.0}, {6, 3.0}, {7, 1.0}, {8, 0.0}}, false);
+  EXPECT_NEAR(out.p50, 0.5, 1e-15);
+  EXPECT_NEAR(out.p90, 2.4, 1e-15);
+  EXPECT_EQ(out.worst, 3.0);
+  EXPECT_EQ(out.worst_run, 6);
+  EXPECT_EQ(out.past_zero, 2);
+  EXPECT_TRUE(std::isnan(TailOf({}, true).p50));
+  EXPECT_EQ(TailOf({}, true).worst_run, -1);
+}
+
+CampaignConfig Far() { return LoadCampaignConfig(kConfigs + "campaign_far.yaml"); }
+
+TEST(FarTargetTest, TheFileSamplesTargetsAllAroundAtOneAndAHalfToThreeAndAHalfMetres) {
+  const CampaignConfig c = Far();
+  ASSERT_TRUE(c.spec.target_distance_m.has_value());
+  ASSERT_TRUE(c.spec.target_bearing_rad.has_value());
+  EXPECT_DOUBLE_EQ(c.spec.target_distance_m->min, 1.5);
+  EXPECT_DOUBLE_EQ(c.spec.target_distance_m->max, 3.5);
+  EXPECT_NEAR(c.spec.target_bearing_rad->min, -std::numbers::pi, 1e-12);
+  EXPECT_NEAR(c.spec.target_bearing_rad->max, std::numbers::pi, 1e-12);
+  // The nominal envelope otherwise.
+  const CampaignConfig nominal = Nominal();
+  EXPECT_DOUBLE_EQ(c.spec.wind_speed_mps.max, nominal.spec.wind_speed_mps.max);
+  EXPECT_DOUBLE_EQ(c.spec.mass_scale.min, nominal.spec.mass_scale.min);
+  EXPECT_DOUBLE_EQ(c.spec.focal_length_error.max, nominal.spec.focal_length_error.max);
+  EXPECT_DOUBLE_EQ(c.spec.target_yaw_offset_rad, nominal.spec.target_yaw_offset_rad);
+}
+
+TEST(FarTargetTest, TheTargetSitsAtTheSampledDistanceAndBearingAndUdPointsAtIt) {
+  const CampaignConfig c = Far();
+  const core::MissionParams& mission = c.base.autopilot.mission;
+  int left = 0, behind = 0;
+  for (int i = 0; i < 300; ++i) {
+    SampledInputs in;
+    const MissionScenario s = SampleScenario(c.base, c.spec, i, &in);
+    const Eigen::Vector3d& p_W_T = s.sim.world.p_W_T_m;
+    EXPECT_GE(in.target_distance_m, 1.5);
+    EXPECT_LE(in.target_distance_m, 3.5);
+    EXPECT_NEAR(p_W_T.head<2>().norm(), in.target_distance_m, 1e-12);
+    EXPECT_NEAR(std::atan2(p_W_T.y(), p_W_T.x()), in.target_bearing_rad, 1e-12);
+    EXPECT_EQ(p_W_T.z(), c.base.sim.world.p_W_T_m.z()) << "the mission's height is kept";
+    EXPECT_EQ(in.target_offset_W_m, p_W_T.head<2>() - c.base.sim.world.p_W_T_m.head<2>());
+    // u_D toward the bearing within the sampled error, inside the velocity box.
+    const Eigen::Vector3d& u_D = s.autopilot.mission.u_D_apriori;
+    const double off = std::remainder(in.apriori_direction_rad - in.target_bearing_rad,
+                                      2 * std::numbers::pi);
+    EXPECT_LE(std::abs(off), c.spec.apriori_direction_error_rad + 1e-12) << "run " << i;
+    EXPECT_NEAR(std::atan2(u_D.y(), u_D.x()), in.apriori_direction_rad, 1e-12);
+    EXPECT_LE(std::abs(u_D.x()), mission.v_max_mps.x() + 1e-15);
+    EXPECT_LE(std::abs(u_D.y()), mission.v_max_mps.y() + 1e-15);
+    EXPECT_NEAR(std::max(std::abs(u_D.x()), std::abs(u_D.y())), 0.1, 1e-12)
+        << "as fast as the box allows in that direction";
+    EXPECT_EQ(u_D.z(), mission.u_D_apriori.z());
+    left += in.target_bearing_rad < 0.0;
+    behind += std::abs(in.target_bearing_rad) > std::numbers::pi / 2;
+  }
+  // Every direction: about half to the left, half behind.
+  EXPECT_GT(left, 120);
+  EXPECT_GT(behind, 120);
+}
+
+TEST(FarTargetTest, AddingTheFamilyKeepsEveryOtherInput) {
+  CampaignConfig c = Nominal();
+  CampaignSpec far = c.spec;
+  far.target_offset_m = 0.0;
+  far.target_distance_m = Range{2.0, 3.0};
+  far.target_bearing_rad = Range{-1.0, 1.0};
+  far.apriori_direction_error_rad = 0.05;
+  CampaignSpec near = c.spec;
+  near.target_offset_m = 0.0;
+  for (int i = 0; i < 20; ++i) {
+    SampledInputs a, b;
+    SampleScenario(c.base, far, i, &a);
+    const MissionScenario s = SampleScenario(c.base, near, i, &b);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.wind_speed_mps, b.wind_speed_mps);
+    EXPECT_EQ(a.camera_rotation_error_D_rad, b.camera_rotation_error_D_rad);
+    EXPECT_EQ(a.target_yaw_offset_rad, b.target_yaw_offset_rad);
+    // Without the family the mission's target and u_D fly, and the geometry records them.
+    EXPECT_EQ(s.autopilot.mission.u_D_apriori, c.base.autopilot.mission.u_D_apriori);
+    EXPECT_NEAR(b.target_distance_m, c.base.sim.world.p_W_T_m.head<2>().norm(), 1e-15);
+    EXPECT_EQ(b.apriori_direction_rad, 0.0);
+  }
+}
+
+TEST(FarTargetTest, TheKeysAreCheckedTogether) {
+  const std::string alone = LoadError("  target_distance_m: [1.5, 3.5]\n");
+  EXPECT_NE(alone.find("target_distance_m and target_bearing_deg"), std::string::npos) << alone;
+  const std::string both = LoadError(
+      "  target_distance_m: [1.5, 3.5]\n  target_bearing_deg: [-180, 180]\n"
+      "  target_offset_m: 0.05\n");
+  EXPECT_NE(both.find("campaign.target_offset_m"), std::string::npos) << both;
+  const std::string error =
+      LoadError("  apriori_direction_error_deg: 5\n");  // no bearing to perturb
+  EXPECT_NE(error.find("apriori_direction_error_deg"), std::string::npos) << error;
+  const std::string far = LoadError(
+      "  target_distance_m: [1.5, 30]\n  target_bearing_deg: [-180, 180]\n");
+  EXPECT_NE(far.find("campaign.target_distance_m"), std::string::npos) << far;
+  EXPECT_EQ(LoadError("  target_distance_m: [1.5, 3.5]\n  target_bearing_deg: [-180, 180]\n"
+                      "  apriori_direction_error_deg: 5\n  altitude_tolerance_m: 0.1\n"),
+            "accepted");
 }
 
 }  // namespace

@@ -3,9 +3,11 @@
 target_sources(cbfnav_sim PRIVATE
   campaign_config.cc
   campaign_spec.cc
+  csv_text.cc
   judge.cc
   run_outcome.cc
   runner.cc
   runs_csv.cc
   sampling.cc
+  shards.cc
   statistics.cc)

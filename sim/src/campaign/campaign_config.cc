@@ -25,11 +25,11 @@ void ReadRangeDegrees(YamlFields& f, const char* key, Range* r) {
 
 // An absent key leaves the range unset (the mission's value).
 void ReadOptionalRange(YamlFields& f, const YAML::Node& section, const char* key,
-                       std::optional<Range>* r) {
+                       std::optional<Range>* r, bool degrees = false) {
   // An absent section is an invalid node, whose IsMap() throws: test it first.
   if (!section || !section.IsMap() || !section[key]) return;
   Range range;
-  ReadRange(f, key, &range);
+  degrees ? ReadRangeDegrees(f, key, &range) : ReadRange(f, key, &range);
   *r = range;
 }
 
@@ -57,7 +57,8 @@ CampaignConfig LoadCampaignConfig(const std::string& path) {
       std::filesystem::path(mission).is_absolute()
           ? std::filesystem::path(mission)
           : std::filesystem::path(path).parent_path() / mission;
-  config.base = LoadMissionScenario(mission_path.lexically_normal().string());
+  config.mission_path = mission_path.lexically_normal().string();
+  config.base = LoadMissionScenario(config.mission_path);
   std::string sensing = config.base.sensing == Sensing::kCamera ? "camera" : "ideal";
   top.OneOf("sensing", &sensing, {"camera", "ideal"});
   config.base.sensing = sensing == "camera" ? Sensing::kCamera : Sensing::kIdeal;
@@ -90,10 +91,14 @@ CampaignConfig LoadCampaignConfig(const std::string& path) {
   ReadOptionalRange(f, section, "frame_drop_probability", &spec.frame_drop_probability);
   f.Number("target_offset_m", &spec.target_offset_m);
   f.Degrees("target_yaw_offset_deg", &spec.target_yaw_offset_rad, 0.0, 180.0);
+  ReadOptionalRange(f, section, "target_distance_m", &spec.target_distance_m);
+  ReadOptionalRange(f, section, "target_bearing_deg", &spec.target_bearing_rad, true);
+  f.Degrees("apriori_direction_error_deg", &spec.apriori_direction_error_rad, 0.0, 45.0);
   f.Number("start_offset_m", &spec.start_offset_m);
   f.Number("max_time_s", &spec.max_time_s);
   f.Number("landing_tolerance_m", &spec.landing_tolerance_m);
   f.Number("barrier_margin", &spec.barrier_margin);
+  f.Number("altitude_tolerance_m", &spec.altitude_tolerance_m);
   f.RejectUnknownKeys();
   f.Check(spec.Validate());
   f.Check(spec.ValidateFor(config.base));

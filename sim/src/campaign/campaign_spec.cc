@@ -47,7 +47,12 @@ std::string CampaignSpec::Validate() const {
                     camera_rotation_error_rad.max * kDegPerRad},
                    0.0, 45.0),
         CheckRange("frame_drop_probability", frame_drop_probability.value_or(Range{}), 0.0,
-                   1.0)}) {
+                   1.0),
+        CheckRange("target_distance_m", target_distance_m.value_or(Range{}), 0.0, 20.0),
+        CheckRange("target_bearing_deg",
+                   {target_bearing_rad.value_or(Range{}).min * kDegPerRad,
+                    target_bearing_rad.value_or(Range{}).max * kDegPerRad},
+                   -360.0, 360.0)}) {
     if (!e.empty()) return e;
   }
   const auto positive = [](const char* name, double v, double hi) -> std::string {
@@ -63,8 +68,21 @@ std::string CampaignSpec::Validate() const {
         positive("start_offset_m", start_offset_m, 1.0),
         positive("max_time_s", max_time_s, inf), positive("landing_tolerance_m",
                                                           landing_tolerance_m, 1.0),
-        positive("barrier_margin", barrier_margin, inf)}) {
+        positive("barrier_margin", barrier_margin, inf),
+        positive("apriori_direction_error_deg", apriori_direction_error_rad * kDegPerRad, 45.0),
+        positive("altitude_tolerance_m", altitude_tolerance_m, 10.0)}) {
     if (!e.empty()) return e;
+  }
+  if (target_distance_m.has_value() != target_bearing_rad.has_value()) {
+    return "target_distance_m and target_bearing_deg: give both or neither";
+  }
+  if (target_distance_m && target_offset_m > 0.0) {
+    return "target_offset_m = " + std::to_string(target_offset_m) +
+           ": expected 0 with target_distance_m (the target's position is sampled from the base)";
+  }
+  if (!target_bearing_rad && apriori_direction_error_rad > 0.0) {
+    return "apriori_direction_error_deg: needs target_bearing_deg (it perturbs the a-priori "
+           "direction toward the sampled bearing)";
   }
   if (max_time_s <= 0.0) return "max_time_s: expected a positive number";
   return "";

@@ -22,7 +22,9 @@ bool RunOutcome::operator==(const RunOutcome& o) const {
          cause == o.cause && Same(landing_error_m, o.landing_error_m) &&
          Same(touchdown_speed_mps, o.touchdown_speed_mps) &&
          Same(mission_time_s, o.mission_time_s) && SameMap(min_h, o.min_h) &&
-         SameMap(phase_time_s, o.phase_time_s);
+         SameMap(phase_time_s, o.phase_time_s) && error == o.error &&
+         SameMap(markers_out_s, o.markers_out_s) && Same(max_altitude_m, o.max_altitude_m) &&
+         target_reachable == o.target_reachable;
 }
 
 }  // namespace cbfnav::sim

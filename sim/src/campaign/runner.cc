@@ -4,12 +4,33 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "cbfnav/sim/campaign/judge.h"
 #include "cbfnav/sim/campaign/sampling.h"
+#include "cbfnav/solvers/qp_solver_registry.h"
 
 namespace cbfnav::sim {
+namespace {
+
+RunOutcome Errored(int run_index, const SampledInputs& inputs, std::string what) {
+  RunOutcome r;
+  r.index = run_index;
+  r.inputs = inputs;
+  r.outcome = "error";
+  r.cause = "error";
+  r.error = what.empty() ? "(no message)" : std::move(what);
+  return r;
+}
+
+}  // namespace
+
+bool IsThreadSafe(const MissionScenario& scenario) {
+  const core::SafetyFilterOptions& o = scenario.filter_options;
+  return solvers::IsQpSolverThreadSafe(o.backend) &&
+         (o.fallback_backend.empty() || solvers::IsQpSolverThreadSafe(o.fallback_backend));
+}
 
 RunOutcome FlyRun(const MissionScenario& base, const CampaignSpec& spec, int run_index,
                   MissionResult* result_out) {
@@ -18,16 +39,14 @@ RunOutcome FlyRun(const MissionScenario& base, const CampaignSpec& spec, int run
     const MissionScenario scenario = SampleScenario(base, spec, run_index, &inputs);
     MissionSimulation simulation(scenario);
     MissionResult result = simulation.Run();
-    RunOutcome outcome = JudgeRun(run_index, inputs, result, spec);
+    RunOutcome outcome =
+        JudgeRun(run_index, inputs, result, spec, AltitudeCapOverBase(scenario));
     if (result_out) *result_out = std::move(result);
     return outcome;
   } catch (const std::exception& e) {
-    RunOutcome r;
-    r.index = run_index;
-    r.inputs = inputs;
-    r.outcome = "error";
-    r.cause = "error";
-    return r;
+    return Errored(run_index, inputs, e.what());
+  } catch (...) {
+    return Errored(run_index, inputs, "an exception not derived from std::exception");
   }
 }
 
@@ -71,7 +90,8 @@ std::vector<RunOutcome> RunCampaign(const MissionScenario& base, const CampaignS
     }
   };
   std::vector<std::jthread> threads;
-  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
+  const int threads_wanted = IsThreadSafe(base) ? std::max(1, jobs) : 1;
+  for (int j = 0; j < threads_wanted; ++j) threads.emplace_back(worker);
   threads.clear();  // joins
   // By index, the results permuted alike.
   std::vector<std::size_t> order(indices.size());

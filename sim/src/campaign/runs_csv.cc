@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "csv_text.h"
+
 namespace cbfnav::sim {
 namespace {
 
@@ -66,6 +68,11 @@ std::vector<Column> NumericColumns() {
   c.back().degrees_name = "target_dyaw_deg";
   field("start_x_W_m", [](auto& r) -> auto& { return r.inputs.start_xy_W_m.x(); });
   field("start_y_W_m", [](auto& r) -> auto& { return r.inputs.start_xy_W_m.y(); });
+  const std::size_t first_geometry_column = c.size();
+  field("target_distance_m", [](auto& r) -> auto& { return r.inputs.target_distance_m; });
+  field("target_bearing_rad", [](auto& r) -> auto& { return r.inputs.target_bearing_rad; });
+  field("apriori_direction_rad", [](auto& r) -> auto& { return r.inputs.apriori_direction_rad; });
+  for (std::size_t k = first_geometry_column; k < c.size(); ++k) c[k].optional = true;
   field("landing_error_m", [](auto& r) -> auto& { return r.landing_error_m; });
   field("touchdown_speed_mps", [](auto& r) -> auto& { return r.touchdown_speed_mps; });
   field("mission_time_s", [](auto& r) -> auto& { return r.mission_time_s; });
@@ -91,50 +98,91 @@ std::vector<Column> NumericColumns() {
   for (const char* p : kTimedPhases) {
     map_column(std::string("time_") + p + "_s", &RunOutcome::phase_time_s, p);
   }
+  // Columns that files before issue 10 lack.
+  const std::size_t first_issue10_column = c.size();
+  field("max_altitude_m", [](auto& r) -> auto& { return r.max_altitude_m; });
+  c.push_back({"target_reachable",
+               [](const RunOutcome& r) {
+                 return r.target_reachable ? (*r.target_reachable ? 1.0 : 0.0)
+                                           : std::numeric_limits<double>::quiet_NaN();
+               },
+               [](RunOutcome& r, double v) {
+                 if (!std::isnan(v)) r.target_reachable = v != 0.0;
+               },
+               false, {}});
+  for (const char* p : kBarrierVPhases) {
+    map_column(std::string("base_markers_out_") + p + "_s", &RunOutcome::markers_out_s,
+               std::string("base_") + p);
+  }
+  for (const char* p : kBarrierDPhases) {
+    map_column(std::string("target_markers_out_") + p + "_s", &RunOutcome::markers_out_s,
+               std::string("target_") + p);
+  }
+  for (std::size_t k = first_issue10_column; k < c.size(); ++k) c[k].optional = true;
   return c;
 }
 
+// The text columns at the end of a row; files before issue 10 lack `error`.
+constexpr const char* kTextColumns[] = {"outcome", "success", "cause", "error"};
+constexpr std::size_t kOlderTextColumns = 3;
+
 }  // namespace
 
-void WriteRunsCsv(const std::vector<RunOutcome>& runs, std::ostream& out) {
-  const std::vector<Column> columns = NumericColumns();
+void WriteRunsCsvHeader(std::ostream& out) {
   out << "index,seed";
-  for (const Column& c : columns) out << "," << c.name;
-  out << ",outcome,success,cause\n";
-  out.precision(std::numeric_limits<double>::max_digits10);
-  for (const RunOutcome& r : runs) {
-    out << r.index << "," << r.inputs.seed;
-    for (const Column& c : columns) out << "," << c.get(r);
-    out << "," << r.outcome << "," << (r.success ? 1 : 0) << "," << r.cause << "\n";
-  }
+  for (const Column& c : NumericColumns()) out << "," << c.name;
+  for (const char* text : kTextColumns) out << "," << text;
+  out << "\n";
+}
+
+void WriteRunsCsvRow(const RunOutcome& r, std::ostream& out) {
+  static const std::vector<Column> columns = NumericColumns();
+  const auto precision = out.precision(std::numeric_limits<double>::max_digits10);
+  out << r.index << "," << r.inputs.seed;
+  for (const Column& c : columns) out << "," << c.get(r);
+  out << "," << CsvField(r.outcome) << "," << (r.success ? 1 : 0) << "," << CsvField(r.cause)
+      << "," << CsvField(r.error) << "\n";
+  out.precision(precision);
+}
+
+void WriteRunsCsv(const std::vector<RunOutcome>& runs, std::ostream& out) {
+  WriteRunsCsvHeader(out);
+  for (const RunOutcome& r : runs) WriteRunsCsvRow(r, out);
 }
 
 std::vector<RunOutcome> ReadRunsCsv(std::istream& in, const std::string& source) {
   const std::vector<Column> columns = NumericColumns();
-  const auto split = [](const std::string& line) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    return cells;
-  };
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = split(line);
+  int lines = 0;
   const auto fail = [&source](int number, const std::string& what) {
     throw std::invalid_argument(source + ": line " + std::to_string(number) + ": " + what);
   };
+  const auto read = [&](std::vector<std::string>* cells) {
+    try {
+      return ReadCsvRecord(in, cells, &lines);
+    } catch (const std::invalid_argument& e) {
+      fail(lines, e.what());
+    }
+    return false;
+  };
+  std::vector<std::string> header;
+  read(&header);
   const std::size_t want = header.size();
-  if (want < 5 || header[0] != "index" || header[1] != "seed" || header[want - 3] != "outcome" ||
-      header[want - 2] != "success" || header[want - 1] != "cause") {
-    fail(1, "not a runs.csv header (index,seed,...,outcome,success,cause)");
+  const std::size_t texts =
+      want > 0 && header.back() == kTextColumns[kOlderTextColumns] ? kOlderTextColumns + 1
+                                                                   : kOlderTextColumns;
+  bool texts_match = want >= texts + 2;
+  for (std::size_t k = 0; texts_match && k < texts; ++k) {
+    texts_match = header[want - texts + k] == kTextColumns[k];
+  }
+  if (!texts_match || header[0] != "index" || header[1] != "seed") {
+    fail(1, "not a runs.csv header (index,seed,...,outcome,success,cause[,error])");
   }
   // Cell k + 2 of a row goes to column_of[k] (times scale_of[k]: older files' degrees); every
   // column the file lacks must be optional.
   std::vector<const Column*> column_of;
   std::vector<double> scale_of;
   std::set<std::string> seen;
-  for (std::size_t k = 2; k + 3 < want; ++k) {
+  for (std::size_t k = 2; k + texts < want; ++k) {
     const auto it = std::find_if(columns.begin(), columns.end(), [&](const Column& c) {
       return c.name == header[k] || c.degrees_name == header[k];
     });
@@ -147,9 +195,10 @@ std::vector<RunOutcome> ReadRunsCsv(std::istream& in, const std::string& source)
     if (!c.optional && !seen.count(c.name)) fail(1, "no column '" + c.name + "'");
   }
   std::vector<RunOutcome> runs;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = split(line);
+  std::vector<std::string> cells;
+  while (read(&cells)) {
+    const int number = lines;
+    if (cells.size() == 1 && cells[0].empty()) continue;  // an empty line
     if (cells.size() != want) {
       fail(number, std::to_string(cells.size()) + " cells: expected " + std::to_string(want));
     }
@@ -168,9 +217,13 @@ std::vector<RunOutcome> ReadRunsCsv(std::istream& in, const std::string& source)
     } catch (const std::logic_error&) {
       fail(number, at + ": not a number");
     }
-    r.outcome = cells[want - 3];
-    r.success = cells[want - 2] == "1";
-    r.cause = cells[want - 1];
+    const std::size_t first_text = want - texts;
+    r.outcome = cells[first_text];
+    r.success = cells[first_text + 1] == "1";
+    r.cause = cells[first_text + 2];
+    // Before issue 10 the landing's DCBF was the only barrier judged.
+    if (r.cause == "barrier_violation") r.cause = "dcbf_violation";
+    if (texts > kOlderTextColumns) r.error = cells[first_text + 3];
     runs.push_back(std::move(r));
   }
   return runs;

@@ -61,6 +61,43 @@ estimation::CameraModel TrueCamera(const estimation::CameraModel& believed,
   return {k, mount};
 }
 
+// u_D's horizontal part turned to `direction_rad` and, when the velocity box (+-v_max per axis)
+// would clip it, shortened to fit inside: a clipped diagonal would bend the flown direction
+// toward the box's corner (at most 45 degrees). The vertical part is kept. Ascending holds the
+// heading on W's x axis, so a direction in D is the same direction in W.
+Eigen::Vector3d AprioriToward(const core::MissionParams& mission, double direction_rad) {
+  const Eigen::Vector2d unit(std::cos(direction_rad), std::sin(direction_rad));
+  double speed = mission.u_D_apriori.head<2>().norm();
+  for (int axis = 0; axis < 2; ++axis) {
+    if (std::abs(unit[axis]) > 0.0) {
+      speed = std::min(speed, mission.v_max_mps[axis] / std::abs(unit[axis]));
+    }
+  }
+  return {speed * unit.x(), speed * unit.y(), mission.u_D_apriori.z()};
+}
+
+// The far-target family (spec.target_distance_m set): the target at the sampled distance and
+// bearing from the base's origin (the mission's height kept) and u_D toward it, off by the
+// sampled error; otherwise the mission's target moved by the sampled offset. Records what flew.
+void PlaceTarget(const CampaignSpec& spec, double distance_m, double bearing_rad,
+                 double apriori_error_rad, SampledInputs* in, MissionScenario* s) {
+  Eigen::Vector3d& p_W_T = s->sim.world.p_W_T_m;
+  if (spec.target_distance_m) {
+    const Eigen::Vector2d p_xy = distance_m * Eigen::Vector2d(std::cos(bearing_rad),
+                                                              std::sin(bearing_rad));
+    in->target_offset_W_m = p_xy - p_W_T.head<2>();
+    p_W_T.head<2>() = p_xy;
+    s->autopilot.mission.u_D_apriori =
+        AprioriToward(s->autopilot.mission, bearing_rad + apriori_error_rad);
+  } else {
+    p_W_T.head<2>() += in->target_offset_W_m;
+  }
+  in->target_distance_m = p_W_T.head<2>().norm();
+  in->target_bearing_rad = std::atan2(p_W_T.y(), p_W_T.x());
+  const Eigen::Vector3d& u_D = s->autopilot.mission.u_D_apriori;
+  in->apriori_direction_rad = std::atan2(u_D.y(), u_D.x());
+}
+
 }  // namespace
 
 MissionScenario SampleScenario(const MissionScenario& base, const CampaignSpec& spec,
@@ -87,6 +124,11 @@ MissionScenario SampleScenario(const MissionScenario& base, const CampaignSpec& 
   in.camera_rotation_error_D_rad = DrawDirection(rng) * Draw(rng, spec.camera_rotation_error_rad);
   in.frame_drop_probability =
       DrawOr(rng, spec.frame_drop_probability, base.faults.frame_drop_probability);
+  // The far-target family's draws come last, made whether set or not (see DrawOr).
+  const double distance_m = Draw(rng, spec.target_distance_m.value_or(Range{}));
+  const double bearing_rad = Draw(rng, spec.target_bearing_rad.value_or(Range{}));
+  const double apriori_error_rad =
+      Draw(rng, {-spec.apriori_direction_error_rad, spec.apriori_direction_error_rad});
 
   MissionScenario s = base;
   s.name = base.name + "_run" + std::to_string(run_index);
@@ -112,7 +154,7 @@ MissionScenario SampleScenario(const MissionScenario& base, const CampaignSpec& 
   } else {
     s.sim.pose_sensor.latency_s = in.latency_s;
   }
-  s.sim.world.p_W_T_m.head<2>() += in.target_offset_W_m;
+  PlaceTarget(spec, distance_m, bearing_rad, apriori_error_rad, &in, &s);
   s.sim.world.target_yaw_rad += in.target_yaw_offset_rad;
   s.start_xy_W_m = in.start_xy_W_m;
   if (inputs_out) *inputs_out = in;

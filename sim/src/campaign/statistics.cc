@@ -24,21 +24,43 @@ double Quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+Tail TailOf(const std::vector<std::pair<int, double>>& values, bool lower_is_worse) {
+  Tail t;
+  t.runs = static_cast<int>(values.size());
+  std::vector<double> v;
+  for (const auto& [run, value] : values) {
+    v.push_back(value);
+    const bool worse = t.worst_run < 0 || (lower_is_worse ? value < t.worst : value > t.worst);
+    if (worse) {
+      t.worst = value;
+      t.worst_run = run;
+    }
+    if (lower_is_worse ? value < 0.0 : value > 0.0) ++t.past_zero;
+  }
+  const auto worse_side = [&](double q) { return Quantile(v, lower_is_worse ? 1.0 - q : q); };
+  t.p50 = worse_side(0.5);
+  t.p90 = worse_side(0.9);
+  t.p99 = worse_side(0.99);
+  if (v.empty()) t.worst = std::numeric_limits<double>::quiet_NaN();
+  return t;
+}
+
 CampaignSummary Summarize(const std::vector<RunOutcome>& runs) {
   CampaignSummary s;
   s.runs = static_cast<int>(runs.size());
   std::vector<double> errors;
   std::map<std::string, std::pair<double, int>> phase_sum;
+  std::map<std::string, std::vector<std::pair<int, double>>> min_h, markers_out;
+  std::vector<std::pair<int, double>> altitudes;
   for (const RunOutcome& r : runs) {
     if (r.success) ++s.successes;
     if (!r.cause.empty()) ++s.failure_causes[r.cause];
     if (r.outcome == "landed" || r.outcome == "landed_off_target") {
       errors.push_back(r.landing_error_m);
     }
-    for (const auto& [key, h] : r.min_h) {
-      auto [it, inserted] = s.worst_min_h.try_emplace(key, CampaignSummary::Worst{h, r.index});
-      if (!inserted && h < it->second.value) it->second = {h, r.index};
-    }
+    for (const auto& [key, h] : r.min_h) min_h[key].emplace_back(r.index, h);
+    for (const auto& [key, t] : r.markers_out_s) markers_out[key].emplace_back(r.index, t);
+    if (r.outcome != "error") altitudes.emplace_back(r.index, r.max_altitude_m);
     for (const auto& [phase, t] : r.phase_time_s) {
       phase_sum[phase].first += t;
       ++phase_sum[phase].second;
@@ -52,6 +74,9 @@ CampaignSummary Summarize(const std::vector<RunOutcome>& runs) {
   s.landing_error_p99_m = Quantile(errors, 0.99);
   s.landing_error_max_m = Quantile(errors, 1.0);
   for (const auto& [phase, sum] : phase_sum) s.mean_phase_time_s[phase] = sum.first / sum.second;
+  for (const auto& [key, values] : min_h) s.min_h[key] = TailOf(values, true);
+  for (const auto& [key, values] : markers_out) s.markers_out_s[key] = TailOf(values, false);
+  s.max_altitude_m = TailOf(altitudes, false);
   return s;
 }
 

@@ -13,6 +13,7 @@
 #include "cbfnav/sim/faults/faulty_imu.h"
 #include "cbfnav/sim/faults/faulty_pose_source.h"
 #include "cbfnav/sim/faults/faulty_qp_solver.h"
+#include "cbfnav/sim/mission/marker_visibility.h"
 #include "cbfnav/sim/plant/denormals.h"
 #include "cbfnav/sim/plant/quadrotor_plant.h"
 #include "cbfnav/sim/sensors/ideal_pose_sensor.h"
@@ -114,6 +115,20 @@ void RecordFilterEvent(const TrajectoryRow& row, const core::FilterResult& filte
   }
 }
 
+// Adds dt to the phase's time with markers out of the real image (an entry for every phase
+// entered, 0 while they stay in view).
+void RecordMarkersOut(const MarkerVisibility& visibility, const Eigen::Isometry3d& T_W_D,
+                      MissionPhase phase, double dt, MissionResult* result) {
+  const std::string name(core::ToString(phase));
+  if (visibility.has_base()) {
+    result->base_markers_out_s[name] += visibility.BaseInImage(T_W_D) ? 0.0 : dt;
+  }
+  if (visibility.has_target() &&
+      (phase == MissionPhase::kApproaching || phase == MissionPhase::kLanding)) {
+    result->target_markers_out_s[name] += visibility.TargetInImage(T_W_D) ? 0.0 : dt;
+  }
+}
+
 }  // namespace
 
 std::string_view ToString(Sensing sensing) {
@@ -188,6 +203,12 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
   core::Autopilot autopilot(s.autopilot, std::move(filter.filter));
   const core::VisualLockingCbf true_vcbf(s.autopilot.mission.vcbf);
   core::DescendingCbf true_dcbf;
+  // The real camera, for the time the markers were out of its image (ideal sensing has none:
+  // the mission's camera model stands in).
+  const MarkerVisibility visibility(
+      s.sensing == Sensing::kCamera ? s.camera.true_camera.value_or(s.camera.camera)
+                                    : s.camera.camera,
+      s.camera.base_layout, s.camera.target_layout, world);
 
   plant.Reset(plant.RestingState(s.start_xy_W_m.x(), s.start_xy_W_m.y(), 0.0, s.start_yaw_rad));
 
@@ -199,6 +220,7 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
   std::vector<double> solve_times;
   solve_times.reserve(result.rows.capacity());
   std::optional<double> motors_off_s;
+  result.max_altitude_m = -plant.state().p_W_D.z();
   int touchdowns_before = 0;
   long step = 0;
 
@@ -251,6 +273,8 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
       if (command.pose_loss != core::PoseLossResponse::kNone) {
         result.pose_lost_s[std::string(phase)] += 1.0 / s.autopilot.position_rate_hz;
       }
+      RecordMarkersOut(visibility, BodyPose(truth), command.phase,
+                       1.0 / s.autopilot.position_rate_hz, &result);
       if (command.phase == MissionPhase::kTakeOff || command.phase == MissionPhase::kAscending) {
         KeepMin(&result.min_h_v, phase, row.h_v_true);
       }
@@ -272,6 +296,7 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
     if (!out.rotor_speed_radps.allFinite()) ++result.nonfinite_motor_commands;
     plant.Step(out.rotor_speed_radps, wind.Step());
     ++step;
+    result.max_altitude_m = std::max(result.max_altitude_m, -plant.state().p_W_D.z());
 
     if (command.phase == MissionPhase::kLanded && !motors_off_s) motors_off_s = t;
     // The landing's touchdown is the first contact once the mission descends to it (a take-off

@@ -38,13 +38,26 @@ struct CampaignSpec {
   /// Pose frames lost (the fault layer's frame_drop_probability); unset: the mission's.
   std::optional<Range> frame_drop_probability;
   double target_offset_m = 0.0;      ///< target position: a uniform disc of this radius, in W
+  /// The far-target family: the target's distance and bearing from the base's origin, in W (the
+  /// bearing is atan2(y_W, x_W): 0 along x_W, +pi/2 along y_W, to the right seen from above).
+  /// Both or neither; when set, the mission's own target position is ignored (its height and
+  /// heading kept) and target_offset_m must be 0.
+  std::optional<Range> target_distance_m;
+  std::optional<Range> target_bearing_rad;
+  /// With a sampled bearing, the a-priori direction u_D points at it up to an error uniform in
+  /// +-this (SampleScenario).
+  double apriori_direction_error_rad = 0.0;
   double target_yaw_offset_rad = 0.0;  ///< target heading: uniform in +-this
   double start_offset_m = 0.0;       ///< start on the base: a uniform disc of this radius, in W
   double max_time_s = 120.0;         ///< the time limit; a run still flying then times out
   double landing_tolerance_m = 0.02; ///< a landing farther than this from T's origin fails
-  /// A run fails when the true h_d in the landing phase falls below -barrier_margin (the other
-  /// phases' minima are recorded, not judged: they may start outside their safe sets).
+  /// A run fails when the true h_v while ascending or the true h_d while landing falls below
+  /// -barrier_margin (take-off's h_v and approaching's h_d are recorded, not judged: those phases
+  /// start outside their safe sets).
   double barrier_margin = 0.05;
+  /// A run fails when its true altitude above the base's plane exceeded the mission's cap
+  /// (AltitudeCapOverBase) by more than this, m.
+  double altitude_tolerance_m = 0.05;
 
   /// Empty when valid, otherwise a message naming the key, its value and the expected range.
   std::string Validate() const;
@@ -59,6 +72,7 @@ struct CampaignSpec {
 struct CampaignConfig {
   MissionScenario base;
   CampaignSpec spec;
+  std::string mission_path;  ///< the mission file the campaign file names, resolved
 };
 CampaignConfig LoadCampaignConfig(const std::string& path);
 

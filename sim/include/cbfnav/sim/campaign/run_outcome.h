@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -30,11 +31,19 @@ struct SampledInputs {
   /// R_D_Copt(true) = Exp(this) R_D_Copt(believed).
   Eigen::Vector3d camera_rotation_error_D_rad = Eigen::Vector3d::Zero();
   double frame_drop_probability = 0.0;
+  // The geometry the run flew (every campaign, sampled or the mission's): the target's distance
+  // and bearing from the base's origin in W, and the direction of the a-priori velocity u_D's
+  // horizontal part in D (which ascending holds aligned with W). Older files: 0.
+  double target_distance_m = 0.0;
+  double target_bearing_rad = 0.0;
+  double apriori_direction_rad = 0.0;
 
   bool operator==(const SampledInputs&) const = default;
 };
 
-/// The phases whose barrier minima and times a run records, in mission order.
+/// The phases whose barrier minima and times a run records, in mission order. The markers' time
+/// out of the real image is recorded for the base in the h_v phases, for the target in the h_d
+/// phases.
 inline constexpr const char* kBarrierVPhases[] = {"takeoff", "ascending"};
 inline constexpr const char* kBarrierDPhases[] = {"approaching", "landing"};
 inline constexpr const char* kTimedPhases[] = {"takeoff", "ascending", "approaching", "landing",
@@ -46,11 +55,19 @@ struct RunOutcome {
   SampledInputs inputs;
   std::string outcome;             ///< MissionResult::outcome, or "error" when it threw
   bool success = false;
-  std::string cause;               ///< timeout, crashed, landed_off_target, not_landed,
-                                   ///< barrier_violation, landing_error, error
+  std::string cause;               ///< empty, or the first failure rule (docs/montecarlo.md):
+                                   ///< altitude_cap_exceeded, timeout, the outcome (crashed, ...),
+                                   ///< not_returned_to_base, vcbf_violation, dcbf_violation,
+                                   ///< landing_error, error
+  std::string error;               ///< what the simulation threw (cause "error"), else empty
   double landing_error_m = 0.0, touchdown_speed_mps = 0.0, mission_time_s = 0.0;
   std::map<std::string, double> min_h;     ///< "h_v_takeoff", "h_d_landing", ... (true state)
   std::map<std::string, double> phase_time_s;
+  /// Time the markers were out of the real image, s: "base_takeoff", "base_ascending",
+  /// "target_approaching", "target_landing" (MissionResult::base_markers_out_s, ...).
+  std::map<std::string, double> markers_out_s;
+  double max_altitude_m = 0.0;     ///< MissionResult::max_altitude_m
+  std::optional<bool> target_reachable;  ///< MissionResult::target_reachable
   double wall_time_s = 0.0;        ///< not written to CSV: it differs between identical runs
 
   bool operator==(const RunOutcome& other) const;  ///< all but wall_time_s

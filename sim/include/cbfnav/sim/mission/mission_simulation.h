@@ -90,7 +90,7 @@ struct TimeStats {
 };
 
 struct MissionResult {
-  std::string outcome;          ///< "landed", "landed_off_target", "crashed", "timeout"
+  std::string outcome;          ///< "landed", "landed_off_target", "crashed", "timeout", ...
   bool landed = false;          ///< landed and at rest on the target's platform
   std::optional<Touchdown> touchdown;  ///< the landing's first contact
   double landing_error_m = 0.0; ///< horizontal distance from T's origin at touchdown
@@ -102,6 +102,16 @@ struct MissionResult {
   std::map<std::string, double> phase_time_s;
   /// Time per phase flown without a fresh pose (holding or climbing to reacquire), s.
   std::map<std::string, double> pose_lost_s;
+  /// Time per phase the markers were out of the real camera's image, s: some marker corner
+  /// projected through the true camera and mount (CameraSensingParams::true_camera; with ideal
+  /// sensing the mission's camera) from the true pose, every position step, fell outside the
+  /// image or behind the camera (AllInImage). The base's in every phase entered, the target's
+  /// while approaching and landing; empty when the layout has no markers.
+  std::map<std::string, double> base_markers_out_s, target_markers_out_s;
+  /// The highest true altitude above the base's plane (-z_W of the drone) during the flight, m.
+  double max_altitude_m = 0.0;
+  /// Whether the target could be reached from the true geometry; nullopt: not computed.
+  std::optional<bool> target_reachable;
   TimeStats solve_time;
   std::map<std::string, int> filter_status_counts;
   std::map<std::string, int> qp_status_counts;
