@@ -74,7 +74,7 @@ def worst_runs_figure(out_dir, rows, fig_dir):
     flown = [(r, os.path.join(out_dir, "worst_runs", f"run_{r['index']}.csv")) for r in worst]
     flown = [(r, load_trajectory(p)) for r, p in flown if os.path.exists(p)]
     columns = ["index", "outcome", "cause", "landing_error_m", "wind_speed_mps", "mass_scale",
-               "min_h_d_landing"]
+               "min_h_v_ascending", "min_h_d_landing"]
     cells = [[r["index"], r["outcome"], r["cause"] or "-"] +
              [f"{number(r, c):.4f}" for c in columns[3:]] for r in worst]
     fig = plt.figure(figsize=(15, 4.5 + 0.22 * len(cells)))
