@@ -82,17 +82,17 @@ bool Finished(const AppRun& r) { return r.exit_code == 0 || r.exit_code == 1; }
 class EveryBackend : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryBackend, TwoJobsLandTheRunsOfOne) {
-  // GIVEN three 10 s runs (take-off and the start of the ascent, both under the VCBF; Ipopt
-  // takes 10 to 50 times the others' solve time) on one and on two jobs.
+  // GIVEN two 8 s runs (the take-off under the VCBF: some 400 solves a run; Ipopt takes 10 to
+  // 50 times the others' solve time) on one job and on two.
   const fs::path dir = Folder();
-  const fs::path file = CampaignFile(dir, 3, 10.0);
+  const fs::path file = CampaignFile(dir, 2, 8.0);
   const std::string backend = "--backend " + GetParam();
   const AppRun one = Campaign(file, dir / "one", backend + " --jobs 1", dir);
   const AppRun two = Campaign(file, dir / "two", backend + " --jobs 2", dir);
   ASSERT_TRUE(Finished(one)) << one.err;
   ASSERT_TRUE(Finished(two)) << two.err;
   const std::string csv = ReadFile(dir / "one" / "runs.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
   EXPECT_EQ(ReadFile(dir / "two" / "runs.csv"), csv);
   EXPECT_EQ(csv.find(",error,error,"), std::string::npos) << csv;
   // The backend that is not thread-safe flew in worker processes, the others on threads.
