@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "data_dir.h"
 #include "mission_output.h"
 #include "shard_manifest.h"
 
@@ -182,8 +183,9 @@ int WriteCampaign(const std::vector<sim::RunOutcome>& runs, const std::string& o
     // Debian's interpreter has Debian's matplotlib even when another python3 is first on PATH.
     const std::string python =
         std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string command = python + " \"" + CBFNAV_SOURCE_DIR +
-                                "/scripts/plot_campaign.py\" \"" + out_dir + "\"";
+    const std::string command = python + " \"" +
+                                (DataDir() / "scripts" / "plot_campaign.py").string() + "\" \"" +
+                                out_dir + "\"";
     if (std::system(command.c_str()) != 0) {
       std::cerr << "cbfnav montecarlo: the figure script failed (" << command << ")\n";
       return 3;

@@ -33,7 +33,8 @@ bool InTheAir(MissionPhase phase) {
 // Commands finite everywhere, and in the air either filtered or the pose-loss command: hold
 // (zero), climb, or the blind climb of take-off. Never the unfiltered nominal.
 void ExpectSafeCommands(const MissionScenario& s, const MissionResult& r) {
-  EXPECT_EQ(r.nonfinite_motor_commands, 0);
+  // The autopilot never had to replace a broken rotor command: every stage upstream held.
+  EXPECT_EQ(r.rotor_command_replacements, 0);
   const Eigen::Vector3d climb(0.0, 0.0, -s.autopilot.mission.v_max_mps.z());
   int unsafe = 0;
   for (const TrajectoryRow& row : r.rows) {
@@ -85,7 +86,7 @@ const TrajectoryRow& RowAt(const MissionResult& r, double t_s) {
 // A 1 s dropout burst in each phase of the fault-free flight.
 class DropoutBurst : public ::testing::TestWithParam<MissionPhase> {};
 
-TEST_P(DropoutBurst, HoldsOrClimbsOnTheImuAndStillLands) {
+TEST_P(DropoutBurst, FliesOnThePropagatedPoseAndStillLands) {
   const MissionPhase phase = GetParam();
   const MissionResult& baseline = Baseline();
   ExpectLanded(baseline);
@@ -112,10 +113,11 @@ TEST_P(DropoutBurst, HoldsOrClimbsOnTheImuAndStillLands) {
   ExpectSafeCommands(s, r);
   EXPECT_EQ(RowAt(r, start).phase, phase);
   // Once the last pose is older than pose_timeout_s (plus the sensor's latency), the mission
-  // responds as docs/mission.md says: take-off climbs, touchdown continues, the others hold
-  // (landing too, aborting to approaching after landing_loss_abort_s), and climb after
-  // climb_after_s.
+  // responds as docs/mission.md says: take-off climbs, touchdown continues, the others fly on
+  // the IMU-propagated pose, filtered (a 1 s burst is within pose_trust_s: no hold, no climb;
+  // landing does not abort before landing_loss_abort_s).
   const double timeout = s.autopilot.mission.pose_timeout_s + s.sim.pose_sensor.latency_s;
+  ASSERT_GT(s.autopilot.mission.pose_trust_s, 1.0 + timeout);
   std::map<PoseLossResponse, int> responses;
   for (const TrajectoryRow& row : r.rows) {
     if (row.t_s < start + timeout + 0.02 || row.t_s >= start + 1.0) continue;
@@ -123,19 +125,16 @@ TEST_P(DropoutBurst, HoldsOrClimbsOnTheImuAndStillLands) {
     if (phase == MissionPhase::kTouchdown) {
       EXPECT_EQ(row.phase, MissionPhase::kTouchdown);
     } else if (phase != MissionPhase::kTakeOff) {
-      EXPECT_NE(row.pose_loss, PoseLossResponse::kNone) << "t = " << row.t_s;
+      EXPECT_EQ(row.pose_loss, PoseLossResponse::kPropagated) << "t = " << row.t_s;
+      EXPECT_TRUE(row.filtered) << "t = " << row.t_s;
     }
   }
-  if (phase == MissionPhase::kLanding) {  // holding, not yet aborted
+  if (phase == MissionPhase::kLanding) {  // flying on, not yet aborted
     EXPECT_EQ(RowAt(r, start + 0.9).phase, MissionPhase::kLanding);
   }
   if (phase == MissionPhase::kAscending || phase == MissionPhase::kApproaching ||
       phase == MissionPhase::kLanding) {
-    EXPECT_GT(responses[PoseLossResponse::kHold], 30);
-    // The climb starts at climb_after_s past the last frame, just before the burst ends.
-    bool climbed = false;
-    for (const TrajectoryRow& row : r.rows) climbed |= row.pose_loss == PoseLossResponse::kClimb;
-    EXPECT_TRUE(climbed);
+    EXPECT_GT(responses[PoseLossResponse::kPropagated], 30);
   }
 }
 
@@ -153,7 +152,8 @@ TEST(SingleFrameDrops, TenPercentLostStillLands) {
 }
 
 TEST(WrongDetections, AreRejectedByTheInnovationGateAndTheMissionLands) {
-  // 1 m / 20 deg off: well beyond the 0.5 m gate, so each must be rejected.
+  // 1 m / 20 deg off: far beyond the innovation gate (NIS 25: about 0.1 m at these ranges), so
+  // each must be rejected.
   FaultSpec faults;
   faults.outlier_probability = 0.05;
   faults.outliers_at_s = {12.0, 18.0, 25.0};
@@ -162,19 +162,25 @@ TEST(WrongDetections, AreRejectedByTheInnovationGateAndTheMissionLands) {
   ASSERT_GT(r.faults_injected.outliers, 30);
   EXPECT_GE(r.poses_rejected, r.faults_injected.outliers);
   EXPECT_LE(r.poses_rejected, 2 * r.faults_injected.outliers);  // one per frame seen
-  // The estimate never followed one: the target's estimate stays within 5 cm of the truth.
-  double worst_m = 0.0;
-  for (const TrajectoryRow& row : r.rows) {
-    if (row.p_T_D_est && (row.phase == MissionPhase::kApproaching ||
-                          row.phase == MissionPhase::kLanding)) {
-      worst_m = std::max(worst_m, (*row.p_T_D_est - row.p_T_D_true).norm());
+  // The estimate never followed one: the target's worst estimate error is the fault-free
+  // flight's (a few cm: the flight controller's tilt error times the range), within 1 cm.
+  const auto worst_target_error = [](const MissionResult& m) {
+    double worst_m = 0.0;
+    for (const TrajectoryRow& row : m.rows) {
+      if (row.p_T_D_est && (row.phase == MissionPhase::kApproaching ||
+                            row.phase == MissionPhase::kLanding)) {
+        worst_m = std::max(worst_m, (*row.p_T_D_est - row.p_T_D_true).norm());
+      }
     }
-  }
-  EXPECT_LT(worst_m, 0.05);
+    return worst_m;
+  };
+  const double baseline_m = worst_target_error(Baseline());
+  EXPECT_LT(worst_target_error(r), baseline_m + 0.01);
 
-  // Without the gate the same outliers are flown on: the estimate jumps by about a metre.
+  // Without the gate the same outliers are fused: each pulls the estimate by decimetres (the
+  // filter weighs a 1 m jump against its own few-cm uncertainty, so not by the whole metre).
   MissionScenario ungated = Setting1(faults);
-  ungated.autopilot.navigation.max_innovation_m = 0.0;
+  ungated.autopilot.navigation.innovation_gate_nis = 0.0;
   ungated.max_time_s = 30.0;
   const MissionResult u = MissionSimulation(ungated).Run();
   double ungated_worst_m = 0.0;
@@ -183,15 +189,21 @@ TEST(WrongDetections, AreRejectedByTheInnovationGateAndTheMissionLands) {
       ungated_worst_m = std::max(ungated_worst_m, (*row.p_T_D_est - row.p_T_D_true).norm());
     }
   }
-  EXPECT_GT(ungated_worst_m, 0.5);
+  EXPECT_GT(ungated_worst_m, baseline_m + 0.1);
 }
 
 TEST(WrongDetections, AtTheGatesSizeTheMissionStillLands) {
-  // 0.5 m / 20 deg: some fall inside the 0.5 m gate and are fused for a frame (docs/faults.md).
+  // Outliers about the gate's size: NIS 25 with the pose's noise (a 5 mm floor plus 1 % of the
+  // range for the flight controller's tilt) and the filter's own uncertainty is 5 sigma, about
+  // 0.1 m at 1-2 m of range; 20 deg off in rotation too. Some land inside the gate and are fused
+  // for a frame, the others are rejected (docs/faults.md); either way the mission lands.
   FaultSpec faults;
   faults.outlier_probability = 0.02;
+  faults.outlier_offset_m = 0.1;
   const MissionResult r = FlyAndExpectASafeLanding(faults);
+  ASSERT_GT(r.faults_injected.outliers, 20);
   EXPECT_GT(r.poses_rejected, 0);
+  EXPECT_LT(r.poses_rejected, 2 * r.faults_injected.outliers);  // not every frame: some fused
 }
 
 TEST(LateFrames, AreDroppedInStampOrderAndTheMissionLands) {

@@ -22,7 +22,7 @@ std::optional<StampedFramePose> SeenFrom(std::optional<StampedFramePose> seen,
 }
 
 RobotFrame FrameOf(VelocityFrame frame) {
-  return frame == VelocityFrame::kBody ? RobotFrame::kBase : RobotFrame::kTarget;
+  return frame == VelocityFrame::kTarget ? RobotFrame::kTarget : RobotFrame::kBase;
 }
 
 }  // namespace
@@ -32,6 +32,7 @@ std::string AutopilotParams::Validate() const {
       .InRange("position_rate_hz", position_rate_hz, 1.0, 1e4)
       .InRange("body_frame_time_constant_s", body_frame_time_constant_s, 0.0, 60.0)
       .Positive("max_yaw_rate_radps", max_yaw_rate_radps)
+      .InRange("ground_alignment_s", ground_alignment_s, 0.0, 600.0)
       .message();
 }
 
@@ -57,6 +58,8 @@ void Autopilot::Reset() {
   mission_command_ = MissionCommand{};
   next_position_s_ = 0.0;
   started_ = false;
+  first_imu_s_.reset();
+  has_last_rotor_speed_ = false;
 }
 
 void Autopilot::PositionStep(double t_s) {
@@ -76,6 +79,7 @@ void Autopilot::PositionStep(double t_s) {
   obs.base = SeenFrom(navigator_.Frame(RobotFrame::kBase), R_Dbar_D);
   obs.target = SeenFrom(navigator_.Frame(RobotFrame::kTarget), R_Dbar_D);
   obs.v_D = R_Dbar_N * imu_N.v_i;
+  obs.climb_m = navigator_.DeadReckonedClimb_m();
   mission_command_ = mission_.Step(obs);
 
   const RobotFrame frame = FrameOf(mission_command_.frame);
@@ -110,8 +114,20 @@ void Autopilot::PositionStep(double t_s) {
   started_ = true;
 }
 
+void Autopilot::OnImu(const ImuSample& imu) {
+  if (!first_imu_s_.has_value() && std::isfinite(imu.stamp_s)) first_imu_s_ = imu.stamp_s;
+  const bool aligning =
+      first_imu_s_.has_value() && imu.stamp_s < *first_imu_s_ + params_.ground_alignment_s;
+  navigator_.AddImu(imu, aligning);
+}
+
 const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
   output_.position_step = false;
+  // On the ground, aligning: motors off, no loop runs.
+  if (!first_imu_s_.has_value() || t_s < *first_imu_s_ + params_.ground_alignment_s) {
+    output_.rotor_speed_radps.setZero();
+    return output_;
+  }
   if (!started_ || t_s + 1e-9 >= next_position_s_) {
     const bool first = !started_;
     PositionStep(t_s);
@@ -133,9 +149,26 @@ const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
   // Only the collective thrust ramps: the attitude keeps its full authority until motors off.
   const RotorCommand rotors = mixer_.Mix(scale * output_.attitude.thrust_N,
                                          output_.attitude.torque_D);
-  output_.rotor_speed_radps =
-      rotors.speed_radps.allFinite() ? rotors.speed_radps : Eigen::Vector4d::Zero();
+  output_.rotor_command_replaced = rotors.input_invalid || !rotors.speed_radps.allFinite();
+  if (output_.rotor_command_replaced) {
+    ++output_.rotor_command_replacements;
+    const Eigen::Vector4d hover =
+        mixer_.Mix(velocity_.m_hat_kg() * kGravity_mps2, Eigen::Vector3d::Zero()).speed_radps;
+    output_.rotor_speed_radps = SafeRotorSpeeds(
+        rotors, has_last_rotor_speed_ ? &last_rotor_speed_radps_ : nullptr, hover);
+  } else {
+    output_.rotor_speed_radps = rotors.speed_radps;
+    last_rotor_speed_radps_ = rotors.speed_radps;
+    has_last_rotor_speed_ = true;
+  }
   return output_;
+}
+
+Eigen::Vector4d SafeRotorSpeeds(const RotorCommand& mixed, const Eigen::Vector4d* last_radps,
+                                const Eigen::Vector4d& hover_radps) {
+  if (!mixed.input_invalid && mixed.speed_radps.allFinite()) return mixed.speed_radps;
+  if (last_radps != nullptr && last_radps->allFinite()) return *last_radps;
+  return hover_radps.allFinite() ? hover_radps : Eigen::Vector4d::Zero();
 }
 
 }  // namespace cbfnav::core

@@ -24,10 +24,15 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
 void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("takeoff_altitude_m", &p->takeoff_altitude_m);
   f.Number("max_altitude_m", &p->max_altitude_m);
+  f.Number("ceiling_gain_per_s", &p->ceiling_gain_per_s);
   f.Vector("u_D_apriori_mps", p->u_D_apriori);
   f.Vector("p_D_C_m", p->vcbf.p_D_C);
   f.Degrees("theta_f_deg", &p->vcbf.theta_f_rad, 1.0, 179.0);
   f.Number("alpha_v_per_s", &p->alpha_v);
+  f.Integer("switch_min_frames", &p->switch_min_frames);
+  f.Degrees("switch_max_off_axis_deg", &p->switch_max_off_axis_rad, 0.0, 89.9);
+  f.Number("ascent_stall_distance_m", &p->ascent_stall_distance_m);
+  f.Number("ascent_stall_time_s", &p->ascent_stall_time_s);
   f.Number("focus_altitude_m", &p->focus_altitude_m);
   f.Number("landing_altitude_m", &p->landing_altitude_m);
   f.Number("focus_radius_m", &p->focus_radius_m);
@@ -47,7 +52,9 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("land_detect_time_s", &p->land_detect_time_s);
   f.Vector("v_max_mps", p->v_max_mps);
   f.Number("pose_timeout_s", &p->pose_timeout_s);
+  f.Number("pose_trust_s", &p->pose_trust_s);
   f.Number("climb_after_s", &p->climb_after_s);
+  f.Number("failsafe_after_s", &p->failsafe_after_s);
   f.Number("landing_loss_abort_s", &p->landing_loss_abort_s);
   f.RejectUnknownKeys();
   f.Check(p->Validate());
@@ -81,13 +88,26 @@ void ReadAutopilot(YamlFields f, core::AutopilotParams* p) {
   double yaw_rate_deg_s = p->max_yaw_rate_radps / kRadPerDeg;
   f.Number("max_yaw_rate_deg_s", &yaw_rate_deg_s);
   p->max_yaw_rate_radps = yaw_rate_deg_s * kRadPerDeg;
+  f.Number("ground_alignment_s", &p->ground_alignment_s);
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }
 
 void ReadNavigation(YamlFields f, core::RelativeNavigatorParams* p) {
-  f.Number("heading_time_constant_s", &p->heading_time_constant_s);
-  f.Number("max_innovation_m", &p->max_innovation_m);
+  f.Number("innovation_gate_nis", &p->innovation_gate_nis);
+  f.Degrees("attitude_sigma_deg", &p->attitude_sigma_rad, 0.0, 30.0);
+  f.Number("min_position_sigma_m", &p->min_position_sigma_m);
+  f.Degrees("min_heading_sigma_deg", &p->min_heading_sigma_rad, 0.0, 60.0);
+  YamlFields filter = f.Map("filter");
+  core::InertialFilterParams& k = p->filter;
+  filter.Number("accel_noise_density_mps2_per_sqrt_hz", &k.accel_noise_density);
+  filter.Number("accel_bias_random_walk_mps2_per_sqrt_s", &k.accel_bias_random_walk);
+  double heading_rw_deg = k.heading_random_walk / kRadPerDeg;
+  filter.Number("heading_random_walk_deg_per_sqrt_s", &heading_rw_deg);
+  k.heading_random_walk = heading_rw_deg * kRadPerDeg;
+  filter.Number("initial_velocity_sigma_mps", &k.initial_velocity_sigma_mps);
+  filter.Number("initial_accel_bias_sigma_mps2", &k.initial_accel_bias_sigma);
+  filter.RejectUnknownKeys();
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }

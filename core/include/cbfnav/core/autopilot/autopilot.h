@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -30,6 +31,10 @@ struct AutopilotParams {
   /// time, s (0: the instantaneous body frame, as the paper): the steady tilt into the wind
   /// counts, the attitude loop's fast tilting does not feed back into the barriers.
   double body_frame_time_constant_s = 1.0;
+  /// Before the motors start the drone stands on the base this long, from its first IMU sample,
+  /// while the navigator fuses zero velocity (a flight controller's alignment on the ground), s:
+  /// the accelerometer's bias is learned before the first marker is seen.
+  double ground_alignment_s = 2.0;
 
   std::string Validate() const;
 };
@@ -46,7 +51,16 @@ struct AutopilotOutput {
   /// Position steps whose filter time exceeded the position period (a backend too slow for the
   /// rate is reported, not hidden).
   int overruns = 0;
+  /// The mixer's rotor speeds were not usable (non-finite, or its own zero-thrust answer to a
+  /// non-finite request) and a safe airborne command was sent instead: this step, and so far.
+  bool rotor_command_replaced = false;
+  int rotor_command_replacements = 0;
 };
+
+/// The rotor speeds to send when the mixer's are not usable: the last usable ones, or, before any,
+/// `hover_radps` (a level hover at the mass estimate). All motors off in the air is a fall.
+Eigen::Vector4d SafeRotorSpeeds(const RotorCommand& mixed, const Eigen::Vector4d* last_radps,
+                                const Eigen::Vector4d& hover_radps);
 
 /// The drone's onboard software, as the paper's block diagram (Fig. 4) draws it: relative
 /// navigation from the markers and the IMU, the switched-CBF mission and its safety filter, the
@@ -60,7 +74,7 @@ class Autopilot {
 
   void Reset();
 
-  void OnImu(const InertialState& imu_N) { navigator_.AddImu(imu_N); }
+  void OnImu(const ImuSample& imu);
   bool OnPose(const RelativePoseMeasurement& measurement) {
     return navigator_.AddPose(measurement);
   }
@@ -75,6 +89,8 @@ class Autopilot {
   const AdaptiveVelocityController& velocity_controller() const { return velocity_; }
   const AutopilotParams& params() const { return params_; }
   int overruns() const { return output_.overruns; }
+  const AutopilotOutput& output() const { return output_; }
+  int rotor_command_replacements() const { return output_.rotor_command_replacements; }
 
  private:
   void PositionStep(double t_s);
@@ -91,7 +107,10 @@ class Autopilot {
   double next_position_s_ = 0.0;
   double last_position_s_ = 0.0;
   Eigen::Quaterniond q_N_Dbar_ = Eigen::Quaterniond::Identity();  // smoothed attitude
+  Eigen::Vector4d last_rotor_speed_radps_ = Eigen::Vector4d::Zero();  // last usable mixer output
+  bool has_last_rotor_speed_ = false;
   bool started_ = false;
+  std::optional<double> first_imu_s_;  // the ground alignment ends ground_alignment_s after
 };
 
 }  // namespace cbfnav::core
