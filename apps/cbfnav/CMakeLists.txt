@@ -15,11 +15,14 @@ target_compile_definitions(cbfnav_offboard PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_
 
 add_executable(cbfnav
   main.cc
+  campaign_output.cc
+  campaign_workers.cc
   data_dir.cc
   fly_command.cc
   mission_output.cc
   montecarlo_command.cc
   reach_command.cc
+  shard_manifest.cc
   sitl_command.cc
   sitl_vehicle.cc
   sitl_camera.cc
@@ -28,7 +31,7 @@ add_executable(cbfnav
   offboard_flight_log.cc
   offboard_truth.cc)
 target_link_libraries(cbfnav PRIVATE cbfnav_offboard cbfnav::sim CLI11::CLI11
-                      nlohmann_json::nlohmann_json Threads::Threads ${OpenCV_LIBS})
+                      nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads ${OpenCV_LIBS})
 target_compile_definitions(cbfnav PRIVATE
   CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cbfnav_install_app(cbfnav)

@@ -30,3 +30,13 @@ gtest_discover_tests(offboard_sitl_test
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES TIMEOUT 240 LABELS "apps;mavlink;e2e" RUN_SERIAL TRUE
   DISCOVERY_TIMEOUT 60)
+
+# cbfnav montecarlo: worker processes, merge's refusals, checked writes (issue 10).
+cbfnav_add_test(cbfnav_montecarlo_test
+  SOURCES cbfnav_montecarlo_test.cc
+  LIBS cbfnav::solvers
+  LABELS apps
+  TIMEOUT 900)
+target_compile_definitions(cbfnav_montecarlo_test PRIVATE CBFNAV_PATH="$<TARGET_FILE:cbfnav>"
+                           CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cbfnav_montecarlo_test cbfnav)

@@ -1,5 +1,6 @@
 target_sources(cbfnav_sim PRIVATE
   camera_pose_source.cc
+  marker_visibility.cc
   mission_simulation.cc
   mission_config.cc
   mission_reach.cc)
