@@ -11,6 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev   # the sanitizer build and libFuzzer (scripts/sanitize.sh)
   python3 python3-matplotlib python3-numpy
+  slurm-wlm munge               # the one-node Slurm of tests/slurm (scripts/slurm, issue 15)
+  libapriltag-dev               # AprilTag 3 in bench/detector_comparison_benchmark
 )
 
 missing=()

@@ -1,5 +1,5 @@
 # Tests mirror the modules: tests/<module>/ holds the tests of <module>/.
-foreach(module solvers core estimation sim apps)
+foreach(module solvers core estimation sim apps slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
