@@ -6,6 +6,7 @@ cbfnav_add_library(estimation
     src/annotate.cc
     src/camera_model.cc
     src/camera_yaml.cc
+    src/corner_edge_fit.cc
     src/layout_pose.cc
     src/layout_yaml.cc
     src/marker_detector.cc
@@ -13,6 +14,7 @@ cbfnav_add_library(estimation
     src/marker_localizer.cc
     src/pnp_initializer.cc
     src/reprojection_refiner.cc
+    src/tracking_localizer.cc
     src/yaml_checks.cc
   PUBLIC_LIBS cbfnav::core Eigen3::Eigen opencv_core
   PRIVATE_LIBS Ceres::ceres ${OpenCV_LIBS} yaml-cpp)

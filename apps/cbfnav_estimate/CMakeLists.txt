@@ -1,5 +1,6 @@
-# cbfnav-estimate: marker detection and layout pose of one image, as JSON (issue 4).
-add_executable(cbfnav_estimate main.cc)
+# cbfnav-estimate: marker detection and layout pose of an image or a video stream, as JSON
+# (issues 4, 14, 15).
+add_executable(cbfnav_estimate main.cc estimate_json.cc repeat_timing.cc video_mode.cc)
 set_target_properties(cbfnav_estimate PROPERTIES OUTPUT_NAME cbfnav-estimate)
-target_link_libraries(cbfnav_estimate PRIVATE cbfnav::estimation opencv_imgcodecs
+target_link_libraries(cbfnav_estimate PRIVATE cbfnav::estimation opencv_imgcodecs opencv_videoio
                       nlohmann_json::nlohmann_json CLI11::CLI11)

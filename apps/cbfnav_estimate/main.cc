@@ -1,160 +1,150 @@
-// cbfnav-estimate --image FILE --camera CAMERA.yaml --layout LAYOUT.yaml [--layout ...]
-//                 [--save-annotated OUT.png] [--corner-refinement edge-fit|...]
-// Prints, as JSON, every detected marker and each layout's refined pose (RMS, covariance).
-// Exit status: 0 when every layout has a pose, 1 when some has none, 2 for bad input.
+// cbfnav-estimate --image FILE | --video SOURCE --camera CAMERA.yaml --layout LAYOUT.yaml [...]
+// Image: prints, as JSON, every detected marker and each layout's refined pose (RMS,
+// covariance); --repeat N times N warm passes. Video: one JSON line per frame.
+// Exit status: 0 when every layout has a pose (in every frame), 1 when some has none, 2 for bad
+// input.
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
 #include "cbfnav/estimation/config_error.h"
 #include "cbfnav/estimation/marker_localizer.h"
+#include "estimate_json.h"
+#include "repeat_timing.h"
+#include "video_mode.h"
 
 namespace {
 
-using cbfnav::estimation::LayoutPoseEstimate;
-// Insertion order, so the output reads top-down: markers, then each layout's pose.
-using json = nlohmann::ordered_json;
+using cbfnav::app::json;
+using cbfnav::estimation::CornerRefinement;
 
-json Vector(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+struct Options {
+  std::string image_path, video_source, camera_path, annotated_path;
+  std::vector<std::string> layout_paths;
+  std::string refinement = "edge-fit";
+  bool aruco3 = false;
+  double max_rms_px = 2.0;
+  int repeat = 0;
+  bool compare_opencv = false;
+  int threads = 1;
+  int max_frames = 0;
+  bool tracking = false;
+  bool full = false;
+};
 
-json Quaternion(const Eigen::Quaterniond& q) {
-  return {{"w", q.w()}, {"x", q.x()}, {"y", q.y()}, {"z", q.z()}};
-}
-
-json Matrix(const Eigen::MatrixXd& m) {
-  json rows = json::array();
-  for (int r = 0; r < m.rows(); ++r) {
-    json row = json::array();
-    for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    rows.push_back(row);
+int RunImage(const Options& o, const std::vector<cbfnav::estimation::MarkerLayout>& layouts,
+             const cbfnav::estimation::LocalizerOptions& options) {
+  const cv::Mat image = cv::imread(o.image_path, cv::IMREAD_GRAYSCALE);
+  if (image.empty()) {
+    std::cerr << "cbfnav-estimate: " << o.image_path << ": cannot read the image\n";
+    return 2;
   }
-  return rows;
-}
+  const auto camera =
+      cbfnav::estimation::LoadCameraYaml(o.camera_path, std::array<int, 2>{image.cols, image.rows});
+  const cbfnav::estimation::MarkerLocalizer localizer(camera, layouts, options);
+  const cbfnav::estimation::LocalizationFrame frame = localizer.Localize(image);
 
-json Corners(const cbfnav::estimation::MarkerDetection& d) {
-  json corners = json::array();
-  for (const auto& c : d.corners_px) corners.push_back({c.x(), c.y()});
-  return corners;
-}
-
-json LayoutJson(const LayoutPoseEstimate& e) {
-  json j{{"layout", e.layout},
-         {"frame", e.frame},
-         {"valid", e.valid()},
-         {"status", cbfnav::estimation::ToString(e.status)},
-         {"markers_used", json::array()},
-         {"corners_used", e.corners_used},
-         {"corners_rejected", e.corners_rejected}};
-  for (const auto& m : e.markers) j["markers_used"].push_back(m.id);
-  if (e.status == cbfnav::estimation::PoseStatus::kNoMarkers ||
-      e.status == cbfnav::estimation::PoseStatus::kTooFewCorners ||
-      e.status == cbfnav::estimation::PoseStatus::kInvalidImage ||
-      e.status == cbfnav::estimation::PoseStatus::kPnpFailed) {
-    return j;
+  json out{{"image", o.image_path},
+           {"image_size_px", {image.cols, image.rows}},
+           {"detect_us", frame.detect_us}};
+  if (!frame.image_error.empty()) out["image_error"] = frame.image_error;
+  out["markers"] = cbfnav::app::MarkersJson(frame);
+  out["layouts"] = json::array();
+  bool all_valid = true;
+  for (const auto& e : frame.layouts) {
+    out["layouts"].push_back(cbfnav::app::LayoutJson(e));
+    all_valid = all_valid && e.valid();
   }
-  const std::string F = e.frame;
-  j["rms_pnp_px"] = e.rms_pnp_px;
-  j["rms_refined_px"] = e.rms_refined_px;
-  j["ambiguity_ratio"] = e.ambiguity_ratio;
-  j["iterations"] = e.iterations;
-  j["robust_loss"] = e.robust;
-  j["p_Copt_" + F + "_m"] = Vector(e.p_Copt_F);
-  j["q_Copt_" + F] = Quaternion(e.q_Copt_F);
-  j["p_D_" + F + "_m"] = Vector(e.p_D_F);
-  j["q_D_" + F] = Quaternion(e.q_D_F);
-  j["R_D_" + F] = Matrix(e.q_D_F.toRotationMatrix());
-  j["covariance_D"] = {{"order", "p_D (m), rotation vector in D (rad)"},
-                       {"matrix", Matrix(e.covariance_D)}};
-  j["timing_us"] = {{"pnp", e.timing.pnp_us},
-                    {"refine", e.timing.refine_us},
-                    {"covariance", e.timing.covariance_us}};
-  return j;
+  if (o.repeat > 0) {
+    out["repeat"] = cbfnav::app::RepeatTiming(localizer, image, o.repeat, o.compare_opencv);
+    std::cerr << "cbfnav-estimate: " << cbfnav::app::RepeatSummary(out["repeat"]) << "\n";
+  }
+  std::cout << out.dump(2) << "\n";
+
+  if (!o.annotated_path.empty()) {
+    const double axis_m = layouts.front().marker_size_m;
+    const cv::Mat annotated = cbfnav::estimation::Annotate(image, frame, camera, axis_m);
+    if (!cv::imwrite(o.annotated_path, annotated)) {
+      std::cerr << "cbfnav-estimate: cannot write " << o.annotated_path << "\n";
+      return 2;
+    }
+  }
+  return all_valid ? 0 : 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Detects ArUco markers in an image and estimates each layout's pose (JSON)."};
-  std::string image_path, camera_path, annotated_path;
-  std::vector<std::string> layout_paths;
-  std::string refinement = "edge-fit";
-  bool aruco3 = false;
-  double max_rms_px = 2.0;
-  app.add_option("--image", image_path, "image file (any format OpenCV reads)")->required();
-  app.add_option("--camera", camera_path,
+  CLI::App app{"Detects ArUco markers in an image or a video and estimates each layout's pose "
+               "(JSON)."};
+  Options o;
+  auto* image = app.add_option("--image", o.image_path, "image file (any format OpenCV reads)");
+  auto* video = app.add_option("--video", o.video_source,
+                               "video file, device index (0 = /dev/video0) or GStreamer pipeline "
+                               "(with '!', ending in appsink): one JSON line per frame");
+  image->excludes(video);
+  app.add_option("--camera", o.camera_path,
                  "camera calibration YAML (ROS camera_info or OpenCV FileStorage)")
       ->required();
-  app.add_option("--layout", layout_paths, "marker layout YAML (repeat for several)")->required();
-  app.add_option("--save-annotated", annotated_path, "write the image with detections and axes");
-  const std::map<std::string, cbfnav::estimation::CornerRefinement> refinements{
-      {"none", cbfnav::estimation::CornerRefinement::kNone},
-      {"subpix", cbfnav::estimation::CornerRefinement::kSubpix},
-      {"contour", cbfnav::estimation::CornerRefinement::kContour},
-      {"apriltag", cbfnav::estimation::CornerRefinement::kAprilTag},
-      {"adaptive-subpix", cbfnav::estimation::CornerRefinement::kAdaptiveSubpix},
-      {"edge-fit", cbfnav::estimation::CornerRefinement::kEdgeFit}};
-  app.add_option("--corner-refinement", refinement, "corner refinement")
+  app.add_option("--layout", o.layout_paths, "marker layout YAML (repeat for several)")
+      ->required();
+  app.add_option("--save-annotated", o.annotated_path, "write the image with detections and axes")
+      ->needs(image);
+  const std::map<std::string, CornerRefinement> refinements{
+      {"none", CornerRefinement::kNone},
+      {"subpix", CornerRefinement::kSubpix},
+      {"contour", CornerRefinement::kContour},
+      {"apriltag", CornerRefinement::kAprilTag},
+      {"adaptive-subpix", CornerRefinement::kAdaptiveSubpix},
+      {"edge-fit", CornerRefinement::kEdgeFit}};
+  app.add_option("--corner-refinement", o.refinement, "corner refinement")
       ->check(
           CLI::IsMember({"none", "subpix", "contour", "apriltag", "adaptive-subpix", "edge-fit"}));
-  app.add_flag("--aruco3", aruco3, "use OpenCV's faster ArUco3 detection");
-  app.add_option("--max-rms-px", max_rms_px, "largest refined RMS that still counts as a pose")
+  app.add_flag("--aruco3", o.aruco3, "use OpenCV's faster ArUco3 detection");
+  app.add_option("--max-rms-px", o.max_rms_px, "largest refined RMS that still counts as a pose")
       ->check(CLI::PositiveNumber);
+  app.add_option("--repeat", o.repeat,
+                 "time N warm passes over the image: median and p90 of each step (JSON "
+                 "\"repeat\", and a line on stderr)")
+      ->check(CLI::Range(1, 100000))
+      ->needs(image);
+  app.add_flag("--compare-opencv", o.compare_opencv,
+               "with --repeat: also time OpenCV's stock detectMarkers (default parameters)");
+  app.add_option("--threads", o.threads, "OpenCV threads (the timings are meant for 1)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--max-frames", o.max_frames, "with --video: stop after N frames (0: all)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--tracking", o.tracking,
+               "with --video: region-of-interest tracking between frames (full frame every 10)");
+  app.add_flag("--full", o.full, "with --video: corners and covariances in every line");
   CLI11_PARSE(app, argc, argv);
+  if (o.image_path.empty() && o.video_source.empty()) {
+    std::cerr << "cbfnav-estimate: give --image FILE or --video SOURCE\n";
+    return 2;
+  }
+  cv::setNumThreads(o.threads);
 
   try {
-    const cv::Mat image = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
-    if (image.empty()) {
-      std::cerr << "cbfnav-estimate: " << image_path << ": cannot read the image\n";
-      return 2;
-    }
-    const auto camera =
-        cbfnav::estimation::LoadCameraYaml(camera_path, std::array<int, 2>{image.cols, image.rows});
     std::vector<cbfnav::estimation::MarkerLayout> layouts;
-    for (const std::string& path : layout_paths) {
+    for (const std::string& path : o.layout_paths) {
       layouts.push_back(cbfnav::estimation::LoadLayoutYaml(path));
     }
     cbfnav::estimation::LocalizerOptions options;
-    options.detector.corner_refinement = refinements.at(refinement);
-    options.detector.use_aruco3 = aruco3;
-    options.pose.max_rms_px = max_rms_px;
-    const cbfnav::estimation::MarkerLocalizer localizer(camera, layouts, options);
-    const cbfnav::estimation::LocalizationFrame frame = localizer.Localize(image);
-
-    json out{{"image", image_path},
-             {"image_size_px", {image.cols, image.rows}},
-             {"detect_us", frame.detect_us},
-             {"markers", json::array()},
-             {"layouts", json::array()}};
-    if (!frame.image_error.empty()) out["image_error"] = frame.image_error;
-    for (const auto& d : frame.detections) {
-      out["markers"].push_back(
-          {{"dictionary", d.dictionary}, {"id", d.id}, {"corners_px", Corners(d)}});
+    options.detector.corner_refinement = refinements.at(o.refinement);
+    options.detector.use_aruco3 = o.aruco3;
+    options.pose.max_rms_px = o.max_rms_px;
+    if (!o.video_source.empty()) {
+      cbfnav::app::VideoOptions v{o.video_source, o.camera_path, layouts, options,
+                                  o.max_frames,   o.tracking,    o.full};
+      return cbfnav::app::RunVideo(v);
     }
-    bool all_valid = true;
-    for (const LayoutPoseEstimate& e : frame.layouts) {
-      out["layouts"].push_back(LayoutJson(e));
-      all_valid = all_valid && e.valid();
-    }
-    std::cout << out.dump(2) << "\n";
-
-    if (!annotated_path.empty()) {
-      double axis_m = 0.1;
-      if (!layouts.empty()) axis_m = layouts.front().marker_size_m;
-      const cv::Mat annotated = cbfnav::estimation::Annotate(image, frame, camera, axis_m);
-      if (!cv::imwrite(annotated_path, annotated)) {
-        std::cerr << "cbfnav-estimate: cannot write " << annotated_path << "\n";
-        return 2;
-      }
-    }
-    return all_valid ? 0 : 1;
-  } catch (const cbfnav::estimation::ConfigError& e) {
-    std::cerr << "cbfnav-estimate: " << e.what() << "\n";
-    return 2;
+    return RunImage(o, layouts, options);
   } catch (const std::exception& e) {
     std::cerr << "cbfnav-estimate: " << e.what() << "\n";
     return 2;

@@ -102,6 +102,8 @@ const char* ToString(PoseStatus status) {
       return "reprojection error above the threshold";
     case PoseStatus::kCovarianceFailed:
       return "covariance not computable (degenerate view)";
+    case PoseStatus::kNotSearched:
+      return "not searched this frame (tracking: no prediction, full-frame search pending)";
   }
   return "unknown";
 }

@@ -8,9 +8,12 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
 #include <utility>
+
+#include "corner_edge_fit.h"
 
 namespace cbfnav::estimation {
 namespace {
@@ -81,108 +84,125 @@ double MinSidePx(const std::vector<cv::Point2f>& quad) {
   return side;
 }
 
-// True when the quad grown outward by `margin_px` around its centre stays inside the image.
-bool QuietZoneInImage(const std::vector<cv::Point2f>& quad, double margin_px, cv::Size size) {
+// True when the quad grown outward by `margin_px` around its centre stays inside `bounds`.
+bool QuietZoneInside(const std::vector<cv::Point2f>& quad, double margin_px, const cv::Rect& bounds) {
   const cv::Point2f centre = 0.25f * (quad[0] + quad[1] + quad[2] + quad[3]);
   for (const cv::Point2f& p : quad) {
     const cv::Point2f out = p - centre;
     const double n = cv::norm(out);
     // The corner of a square lies sqrt(2) times further out than its edge midpoints.
     const cv::Point2f grown = p + out * static_cast<float>(margin_px * std::sqrt(2.0) / n);
-    if (grown.x < 0.0f || grown.y < 0.0f || grown.x > size.width - 1.0f ||
-        grown.y > size.height - 1.0f) {
+    if (grown.x < bounds.x || grown.y < bounds.y || grown.x > bounds.x + bounds.width - 1.0f ||
+        grown.y > bounds.y + bounds.height - 1.0f) {
       return false;
     }
   }
   return true;
 }
 
-float Bilinear(const cv::Mat& grey, float x, float y) {
-  const int x0 = std::clamp(static_cast<int>(std::floor(x)), 0, grey.cols - 2);
-  const int y0 = std::clamp(static_cast<int>(std::floor(y)), 0, grey.rows - 2);
-  const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);
-  const uchar* r0 = grey.ptr<uchar>(y0);
-  const uchar* r1 = grey.ptr<uchar>(y0 + 1);
-  const float top = r0[x0] + fx * (r0[x0 + 1] - r0[x0]);
-  const float bottom = r1[x0] + fx * (r1[x0 + 1] - r1[x0]);
-  return top + fy * (bottom - top);
+// Twice the signed area of a quad; positive when its corners run clockwise on screen (y down),
+// as ArUco's TL, TR, BR, BL do.
+double SignedArea2(const std::vector<cv::Point2f>& q) {
+  double a = 0.0;
+  for (int k = 0; k < 4; ++k) a += q[k].x * q[(k + 1) % 4].y - q[(k + 1) % 4].x * q[k].y;
+  return a;
 }
 
-// Sub-pixel corners from the four sides' edges. Each side is sampled away from its ends; at
-// each sample the intensity profile along the outward normal (inside: the black border,
-// outside: the white quiet zone, both a cell wide) is searched for the crossing of the level
-// midway between the side's black and white levels. A line is fitted per side (total least
-// squares) and neighbouring lines are intersected. Returns false (corners unchanged) when a
-// side has too few edge points.
-bool RefineCornersByEdges(const cv::Mat& grey, double cell_px, std::vector<cv::Point2f>* quad) {
-  const std::vector<cv::Point2f> q = *quad;
-  const cv::Point2f centre = 0.25f * (q[0] + q[1] + q[2] + q[3]);
-  const float reach = static_cast<float>(std::clamp(0.8 * cell_px, 1.5, 6.0));
-  constexpr float kStep = 0.25f;
-  const int n_steps = static_cast<int>(2.0f * reach / kStep) + 1;
-  std::array<cv::Vec4f, 4> lines;  // (vx, vy, x0, y0)
-  for (int k = 0; k < 4; ++k) {
-    const cv::Point2f a = q[k], b = q[(k + 1) % 4];
-    const float length = static_cast<float>(cv::norm(b - a));
-    if (length < 6.0f) return false;
-    const cv::Point2f t = (b - a) / length;
-    cv::Point2f n(-t.y, t.x);
-    if ((0.5f * (a + b) - centre).dot(n) < 0.0f) n = -n;  // outward
-    // Keep clear of the rounded tips: a margin of the blur reach at each end.
-    const float margin = std::max(reach + 1.0f, 0.12f * length);
-    const int samples = std::clamp(static_cast<int>((length - 2.0f * margin) / 1.0f), 0, 40);
-    if (samples < 3) return false;
-    std::vector<std::vector<float>> profiles(samples, std::vector<float>(n_steps));
-    std::vector<cv::Point2f> bases(samples);
-    float black = 255.0f, white = 0.0f;
-    std::vector<float> lows, highs;
-    for (int i = 0; i < samples; ++i) {
-      const float s = margin + (length - 2.0f * margin) * (i + 0.5f) / samples;
-      bases[i] = a + s * t;
-      float lo = 255.0f, hi = 0.0f;
-      for (int j = 0; j < n_steps; ++j) {
-        const cv::Point2f p = bases[i] + (-reach + j * kStep) * n;
-        profiles[i][j] = Bilinear(grey, p.x, p.y);
-        lo = std::min(lo, profiles[i][j]);
-        hi = std::max(hi, profiles[i][j]);
-      }
-      lows.push_back(lo);
-      highs.push_back(hi);
+constexpr int kMaxCells = 12 * 12;  // 7x7 codes plus the border fit with room
+
+// Otsu's split of the cell means: the level between the two classes of the largest
+// between-class variance.
+float OtsuLevel(std::array<float, kMaxCells> v, int n) {
+  std::sort(v.begin(), v.begin() + n);
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) total += v[i];
+  double below = 0.0, best = -1.0;
+  float level = 0.5f * (v[0] + v[n - 1]);
+  for (int k = 1; k < n; ++k) {
+    below += v[k - 1];
+    const double m0 = below / k, m1 = (total - below) / (n - k);
+    const double between = static_cast<double>(k) * (n - k) * (m0 - m1) * (m0 - m1);
+    if (between > best) {
+      best = between;
+      level = 0.5f * (v[k - 1] + v[k]);
     }
-    std::nth_element(lows.begin(), lows.begin() + lows.size() / 2, lows.end());
-    std::nth_element(highs.begin(), highs.begin() + highs.size() / 2, highs.end());
-    black = lows[lows.size() / 2];
-    white = highs[highs.size() / 2];
-    if (white - black < 20.0f) return false;
-    const float mid = 0.5f * (black + white);
-    std::vector<cv::Point2f> edge;
-    for (int i = 0; i < samples; ++i) {
-      // First crossing from the inside (dark) outward: the marker's own edge.
-      for (int j = 0; j + 1 < n_steps; ++j) {
-        const float p0 = profiles[i][j], p1 = profiles[i][j + 1];
-        if (p0 < mid && p1 >= mid) {
-          const float d = -reach + (j + (mid - p0) / (p1 - p0)) * kStep;
-          edge.push_back(bases[i] + d * n);
-          break;
+  }
+  return level;
+}
+
+// The id of the marker of `dictionary` that the candidate quad shows, with the quad turned into
+// the dictionary's corner order (TL, TR, BR, BL as printed); nullopt for no marker. The mean of
+// each cell's inner part is sampled through the quad's homography, the cells are split into
+// black and white by Otsu's level, the border must be black (OpenCV's default tolerance: 35 % of
+// the code's bit count may be white) and the code is identified with OpenCV's error correction
+// (its default rate, 0.6).
+std::optional<int> DecodeQuad(const cv::Mat& grey, const cv::aruco::Dictionary& dictionary,
+                              std::vector<cv::Point2f>* quad) {
+  if (SignedArea2(*quad) < 0.0) std::swap((*quad)[1], (*quad)[3]);
+  const int bits = dictionary.markerSize, cells = bits + 2;
+  const std::vector<cv::Point2f> canonical = {
+      {0.0f, 0.0f}, {float(cells), 0.0f}, {float(cells), float(cells)}, {0.0f, float(cells)}};
+  const cv::Matx33d H = cv::getPerspectiveTransform(canonical, *quad);
+  std::array<float, kMaxCells> mean;
+  constexpr float kOffsets[3] = {-0.22f, 0.0f, 0.22f};  // inner part of a cell, in cells
+  for (int r = 0; r < cells; ++r) {
+    for (int c = 0; c < cells; ++c) {
+      float sum = 0.0f;
+      for (float dy : kOffsets) {
+        for (float dx : kOffsets) {
+          const cv::Vec3d p = H * cv::Vec3d(c + 0.5 + dx, r + 0.5 + dy, 1.0);
+          sum += internal::BilinearAt(grey, static_cast<float>(p[0] / p[2]),
+                                      static_cast<float>(p[1] / p[2]));
         }
       }
+      mean[r * cells + c] = sum / 9.0f;
     }
-    if (edge.size() < 3) return false;
-    cv::fitLine(edge, lines[k], cv::DIST_L2, 0, 0.01, 0.01);
   }
-  for (int k = 0; k < 4; ++k) {
-    // Corner k joins side k-1 (q[k-1] -> q[k]) and side k (q[k] -> q[k+1]).
-    const cv::Vec4f& l1 = lines[(k + 3) % 4];
-    const cv::Vec4f& l2 = lines[k];
-    const float det = l1[0] * l2[1] - l1[1] * l2[0];
-    if (std::abs(det) < 1e-3f) return false;
-    const float dx = l2[2] - l1[2], dy = l2[3] - l1[3];
-    const float s = (dx * l2[1] - dy * l2[0]) / det;
-    const cv::Point2f corner(l1[2] + s * l1[0], l1[3] + s * l1[1]);
-    if (cv::norm(corner - q[k]) > 3.0) return false;  // not the same corner: keep ArUco's
-    (*quad)[k] = corner;
+  const int n = cells * cells;
+  const auto [lo, hi] = std::minmax_element(mean.begin(), mean.begin() + n);
+  if (*hi - *lo < 20.0f) return std::nullopt;  // no contrast: not a marker
+  const float level = OtsuLevel(mean, n);
+  int white_border = 0;
+  for (int r = 0; r < cells; ++r) {
+    for (int c = 0; c < cells; ++c) {
+      const bool border = r == 0 || c == 0 || r == cells - 1 || c == cells - 1;
+      if (border && mean[r * cells + c] > level) ++white_border;
+    }
   }
-  return true;
+  if (white_border > static_cast<int>(0.35 * bits * bits)) return std::nullopt;
+  cv::Mat code(bits, bits, CV_8UC1);
+  for (int r = 0; r < bits; ++r) {
+    for (int c = 0; c < bits; ++c) code.at<uchar>(r, c) = mean[(r + 1) * cells + c + 1] > level;
+  }
+  int id = -1, rotation = 0;
+  if (!dictionary.identify(code, id, rotation, 0.6)) return std::nullopt;
+  std::rotate(quad->begin(), quad->begin() + (4 - rotation) % 4, quad->end());
+  return id;
+}
+
+// Of candidates of one dictionary with the same id and nearly the same centre (the outer and
+// the inner outline of one marker's border), the larger.
+void DropInnerDuplicates(std::vector<std::vector<cv::Point2f>>* corners, std::vector<int>* ids) {
+  std::vector<bool> drop(ids->size(), false);
+  for (std::size_t i = 0; i < ids->size(); ++i) {
+    for (std::size_t j = i + 1; j < ids->size(); ++j) {
+      if ((*ids)[i] != (*ids)[j]) continue;
+      const auto& a = (*corners)[i];
+      const auto& b = (*corners)[j];
+      const cv::Point2f ca = 0.25f * (a[0] + a[1] + a[2] + a[3]);
+      const cv::Point2f cb = 0.25f * (b[0] + b[1] + b[2] + b[3]);
+      if (cv::norm(ca - cb) > 0.25 * std::min(MinSidePx(a), MinSidePx(b))) continue;
+      drop[std::abs(SignedArea2(a)) < std::abs(SignedArea2(b)) ? i : j] = true;
+    }
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < ids->size(); ++i) {
+    if (drop[i]) continue;
+    (*corners)[kept] = (*corners)[i];
+    (*ids)[kept++] = (*ids)[i];
+  }
+  corners->resize(kept);
+  ids->resize(kept);
 }
 
 }  // namespace
@@ -240,41 +260,119 @@ MarkerDetector& MarkerDetector::operator=(MarkerDetector&&) noexcept = default;
 
 std::vector<MarkerDetection> MarkerDetector::Detect(const cv::Mat& image,
                                                     const std::string& dictionary) const {
+  return Detect(image, std::vector<std::string>{dictionary});
+}
+
+std::vector<MarkerDetection> MarkerDetector::Detect(
+    const cv::Mat& image, const std::vector<std::string>& dictionaries) const {
+  if (!CheckImage(image).empty() || dictionaries.empty()) return {};
+  cv::Mat grey = image;
+  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  return DetectIn(grey, cv::Rect(0, 0, grey.cols, grey.rows), dictionaries, *impl_->parameters);
+}
+
+std::vector<MarkerDetection> MarkerDetector::DetectInRegion(const cv::Mat& image,
+                                                            const std::string& dictionary,
+                                                            const SearchRegion& search) const {
   if (!CheckImage(image).empty()) return {};
   cv::Mat grey = image;
   if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  const cv::Rect region(search.x_px, search.y_px, search.width_px, search.height_px);
+  const cv::Rect clipped = region & cv::Rect(0, 0, grey.cols, grey.rows);
+  if (clipped.width < 8 || clipped.height < 8) return {};
+  cv::aruco::DetectorParameters parameters = *impl_->parameters;
+  // The smallest perimeter looked for, as OpenCV's rate of the searched image's larger side.
+  const double longer = std::max(clipped.width, clipped.height);
+  parameters.minMarkerPerimeterRate =
+      std::clamp(4.0 * search.min_side_px / longer, 0.01, parameters.maxMarkerPerimeterRate);
+  if (search.threshold_window_px > 0) {
+    const int window = search.threshold_window_px | 1;  // odd
+    parameters.adaptiveThreshWinSizeMin = parameters.adaptiveThreshWinSizeMax = window;
+  }
+  return DetectIn(grey, clipped, {dictionary}, parameters);
+}
 
-  std::vector<std::vector<cv::Point2f>> corners;
-  std::vector<int> ids;
-  cv::aruco::detectMarkers(grey, Dictionary(dictionary), corners, ids, impl_->parameters);
+// ArUco's candidate search runs once, with the first dictionary; the candidates it rejects are
+// decoded with each further dictionary (threshold and contours are most of the cost, and they
+// do not depend on the dictionary). Corners outside `region` or whose quiet zone leaves it are
+// dropped; the rest are refined and returned in full-image pixels.
+std::vector<MarkerDetection> MarkerDetector::DetectIn(
+    const cv::Mat& grey, const cv::Rect& region, const std::vector<std::string>& dictionaries,
+    const cv::aruco::DetectorParameters& parameters) const {
+  const cv::Mat view = grey(region);
+  const auto shared_parameters = cv::makePtr<cv::aruco::DetectorParameters>(parameters);
+  std::vector<std::vector<std::vector<cv::Point2f>>> corners(dictionaries.size());
+  std::vector<std::vector<int>> ids(dictionaries.size());
+  std::vector<std::vector<cv::Point2f>> rejected;
+  // OpenCV's own refinements (SUBPIX, CONTOUR, APRILTAG) run inside detectMarkers: then, and
+  // when told not to share, each dictionary gets its own search.
+  const bool own_refinement = options_.corner_refinement == CornerRefinement::kNone ||
+                              options_.corner_refinement == CornerRefinement::kEdgeFit ||
+                              options_.corner_refinement == CornerRefinement::kAdaptiveSubpix;
+  const bool share = options_.share_candidates && own_refinement && dictionaries.size() > 1;
+  for (std::size_t k = 0; k < (share ? 1 : dictionaries.size()); ++k) {
+    cv::aruco::detectMarkers(view, Dictionary(dictionaries[k]), corners[k], ids[k],
+                             shared_parameters, rejected);
+  }
+  for (std::size_t k = 1; share && k < dictionaries.size(); ++k) {
+    const cv::Ptr<cv::aruco::Dictionary> dictionary = Dictionary(dictionaries[k]);
+    std::vector<std::vector<cv::Point2f>> still_rejected;
+    for (std::vector<cv::Point2f>& quad : rejected) {
+      if (const std::optional<int> id = DecodeQuad(view, *dictionary, &quad)) {
+        corners[k].push_back(quad);
+        ids[k].push_back(*id);
+      } else {
+        still_rejected.push_back(quad);
+      }
+    }
+    DropInnerDuplicates(&corners[k], &ids[k]);
+    rejected = std::move(still_rejected);
+  }
 
-  const int cells = Dictionary(dictionary)->markerSize + 2;
   std::vector<MarkerDetection> detections;
-  detections.reserve(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    const double cell_px = MinSidePx(corners[i]) / cells;
-    if (!QuietZoneInImage(corners[i], options_.border_margin_cells * cell_px, grey.size())) {
-      continue;
+  const cv::Point2f offset(static_cast<float>(region.x), static_cast<float>(region.y));
+  for (std::size_t k = 0; k < dictionaries.size(); ++k) {
+    const int cells = Dictionary(dictionaries[k])->markerSize + 2;
+    for (std::size_t i = 0; i < ids[k].size(); ++i) {
+      std::vector<cv::Point2f>& quad = corners[k][i];
+      for (cv::Point2f& p : quad) p += offset;
+      const double cell_px = MinSidePx(quad) / cells;
+      if (!QuietZoneInside(quad, options_.border_margin_cells * cell_px, region)) continue;
+      Refine(grey, cell_px, &quad);
+      MarkerDetection d;
+      d.dictionary = dictionaries[k];
+      d.id = ids[k][i];
+      for (int c = 0; c < 4; ++c) d.corners_px[c] = {quad[c].x, quad[c].y};
+      detections.push_back(d);
     }
-    if (options_.corner_refinement == CornerRefinement::kAdaptiveSubpix) {
-      const int half_window =
-          std::clamp(static_cast<int>(options_.adaptive_window_cells * cell_px), 2, 20);
-      const int dead = std::min(options_.adaptive_dead_zone_px, half_window - 2);
-      cv::cornerSubPix(
-          grey, corners[i], cv::Size(half_window, half_window),
-          dead > 0 ? cv::Size(dead, dead) : cv::Size(-1, -1),
-          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.005));
-    }
-    if (options_.corner_refinement == CornerRefinement::kEdgeFit) {
-      RefineCornersByEdges(grey, cell_px, &corners[i]);
-    }
-    MarkerDetection d;
-    d.dictionary = dictionary;
-    d.id = ids[i];
-    for (int k = 0; k < 4; ++k) d.corners_px[k] = {corners[i][k].x, corners[i][k].y};
-    detections.push_back(d);
   }
   return detections;
+}
+
+void MarkerDetector::Refine(const cv::Mat& grey, double cell_px,
+                            std::vector<cv::Point2f>* quad) const {
+  if (options_.corner_refinement == CornerRefinement::kAdaptiveSubpix) {
+    const int half_window =
+        std::clamp(static_cast<int>(options_.adaptive_window_cells * cell_px), 2, 20);
+    const int dead = std::min(options_.adaptive_dead_zone_px, half_window - 2);
+    cv::cornerSubPix(grey, *quad, cv::Size(half_window, half_window),
+                     dead > 0 ? cv::Size(dead, dead) : cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.005));
+  }
+  if (options_.corner_refinement == CornerRefinement::kEdgeFit) {
+    internal::RefineCornersByEdges(grey, cell_px, quad);
+  }
+}
+
+DetectorOptions DetectorOptions::OpenCvDefaults() {
+  DetectorOptions o;
+  o.corner_refinement = CornerRefinement::kNone;
+  o.threshold_window_min_px = 3;
+  o.threshold_window_max_px = 23;
+  o.threshold_window_step_px = 10;
+  o.border_margin_cells = 0.0;
+  o.share_candidates = false;
+  return o;
 }
 
 }  // namespace cbfnav::estimation

@@ -22,6 +22,7 @@ enum class PoseStatus {
   kRefinementFailed,      ///< Ceres did not return a usable solution
   kReprojectionTooLarge,  ///< refined RMS above PoseOptions::max_rms_px
   kCovarianceFailed,      ///< the Jacobian is rank-deficient (degenerate view)
+  kNotSearched,           ///< ROI tracking searched only other layouts' regions this frame
 };
 
 /// "valid", "no markers", ... (for messages and JSON).

@@ -4,8 +4,13 @@
 #include <array>
 #include <memory>
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
 #include <string>
 #include <vector>
+
+namespace cv::aruco {
+struct DetectorParameters;
+}
 
 namespace cbfnav::estimation {
 
@@ -45,6 +50,23 @@ struct DetectorOptions {
   /// the image: ArUco still decodes such a clipped marker but fits its corners to the clipped
   /// contour, pixels off.
   double border_margin_cells = 1.0;
+  /// With several dictionaries, search for candidate squares once and decode each with every
+  /// dictionary (OpenCV's detectMarkers searches again for each; that search is most of the
+  /// cost). Only with kNone, kEdgeFit or kAdaptiveSubpix: OpenCV's own refinements run inside
+  /// its search.
+  bool share_candidates = true;
+
+  /// OpenCV 4.6's defaults (thresholds 3..23 step 10, no refinement, one search per
+  /// dictionary, no quiet-zone rule): stock detectMarkers, for comparisons.
+  static DetectorOptions OpenCvDefaults();
+};
+
+/// A part of the image to search, and what is searched for in it (region-of-interest tracking).
+struct SearchRegion {
+  int x_px = 0, y_px = 0, width_px = 0, height_px = 0;  ///< clipped to the image
+  double min_side_px = 5.0;  ///< the smallest marker side looked for, px
+  /// One adaptive-threshold window for the region, px (odd; 0: the detector's windows).
+  int threshold_window_px = 0;
 };
 
 /// One detected marker: its id, its dictionary and its corners in OpenCV's order (top-left,
@@ -78,10 +100,22 @@ class MarkerDetector {
   /// Markers of `dictionary` in an 8-bit grey image (a CV_8UC3 BGR image is converted).
   /// The image must be non-empty 8-bit with 1 or 3 channels (see CheckImage).
   std::vector<MarkerDetection> Detect(const cv::Mat& image, const std::string& dictionary) const;
+  /// Markers of several dictionaries; with share_candidates one candidate search for all.
+  std::vector<MarkerDetection> Detect(const cv::Mat& image,
+                                      const std::vector<std::string>& dictionaries) const;
+  /// Markers of `dictionary` inside `region` whose quiet zone lies inside it too (a marker cut
+  /// by the region's edge is left out, as one cut by the image's edge), in image pixels.
+  std::vector<MarkerDetection> DetectInRegion(const cv::Mat& image, const std::string& dictionary,
+                                              const SearchRegion& region) const;
 
   const DetectorOptions& options() const { return options_; }
 
  private:
+  std::vector<MarkerDetection> DetectIn(const cv::Mat& grey, const cv::Rect& region,
+                                        const std::vector<std::string>& dictionaries,
+                                        const cv::aruco::DetectorParameters& parameters) const;
+  void Refine(const cv::Mat& grey, double cell_px, std::vector<cv::Point2f>* quad) const;
+
   struct Impl;
   DetectorOptions options_;
   std::unique_ptr<Impl> impl_;

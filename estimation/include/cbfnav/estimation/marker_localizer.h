@@ -1,6 +1,7 @@
 #pragma once
 
 #include <opencv2/core/mat.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct LocalizationFrame {
   std::vector<MarkerDetection> detections;
   std::vector<LayoutPoseEstimate> layouts;  ///< one per layout, in the localizer's order
   double detect_us = 0.0;
+  /// True when the whole image was searched; false when only the regions below were (ROI
+  /// tracking, TrackingLocalizer).
+  bool full_frame = true;
+  std::vector<SearchRegion> regions;  ///< the regions searched when not full_frame
 
   /// The estimate of the layout locating `frame` ("W", "T"), or nullptr.
   const LayoutPoseEstimate* Find(const std::string& frame) const;
@@ -44,6 +49,10 @@ class MarkerLocalizer {
   /// Detection once per dictionary, then EstimateLayoutPose per layout. Never throws for a bad
   /// image: image_error and every layout's status say why there is no pose.
   LocalizationFrame Localize(const cv::Mat& image, double stamp_s = 0.0) const;
+  /// The same, searching each layout only in its region (nullopt: that layout is not searched
+  /// and gets PoseStatus::kNotSearched); one detection per layout, with its own dictionary.
+  LocalizationFrame LocalizeInRegions(const cv::Mat& image, double stamp_s,
+                                      const std::vector<std::optional<SearchRegion>>& regions) const;
   /// Localize and convert: what the controller is fed in place of the ideal sensor.
   core::RelativePoseMeasurement Measure(const cv::Mat& image, double stamp_s) const {
     return ToRelativePoseMeasurement(Localize(image, stamp_s));
@@ -51,8 +60,13 @@ class MarkerLocalizer {
 
   const CameraModel& camera() const { return camera_; }
   const std::vector<MarkerLayout>& layouts() const { return layouts_; }
+  const LocalizerOptions& options() const { return options_; }
 
  private:
+  /// The frame with image_error set and every layout kInvalidImage, or nullopt for a usable
+  /// image of the calibrated size.
+  std::optional<LocalizationFrame> RejectImage(const cv::Mat& image, double stamp_s) const;
+
   CameraModel camera_;
   std::vector<MarkerLayout> layouts_;
   LocalizerOptions options_;

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cbfnav/estimation/marker_localizer.h"
+
+namespace cbfnav::estimation {
+
+/// The body's motion between two camera frames (from the IMU): the body at the new frame seen
+/// from the body at the previous one, T_Dprev_D.
+struct BodyMotion {
+  Eigen::Quaterniond q_Dprev_D = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d p_Dprev_D = Eigen::Vector3d::Zero();  ///< m
+};
+
+/// Region-of-interest tracking.
+struct TrackingOptions {
+  /// A full-frame search at least every this many frames (1: every frame, i.e. no tracking).
+  /// Layouts not being tracked (never seen, or lost) are found only by a full-frame search.
+  int full_frame_every = 10;
+  /// The predicted region (the layout's markers grown by their quiet zone) is padded by pad_px
+  /// plus pad_fraction of its larger side on every side.
+  double pad_px = 8.0;
+  double pad_fraction = 0.1;
+  /// The fraction without a motion (no IMU): the camera may have turned anywhere in a frame.
+  double pad_fraction_without_motion = 0.5;
+  /// The threshold window per region, in the predicted cell size (one window instead of the
+  /// detector's several: the marker's scale is known).
+  double threshold_window_cells = 1.5;
+
+  /// Empty when usable, else which field is out of range and why.
+  std::string Validate() const;
+};
+
+/// A MarkerLocalizer that follows the layouts from frame to frame: each layout posed in the last
+/// frame is predicted into this one from that pose and the body's motion since, and searched
+/// only in its padded image region, with its own dictionary and one threshold window matched to
+/// its predicted size. A full-frame search runs every full_frame_every frames, when nothing is
+/// tracked, and at once on the same image whenever a tracked layout is not found in its region.
+/// Holds the last poses: one instance per camera stream.
+class TrackingLocalizer {
+ public:
+  /// Throws std::invalid_argument for invalid options (and what MarkerLocalizer throws).
+  TrackingLocalizer(CameraModel camera, std::vector<MarkerLayout> layouts,
+                    const LocalizerOptions& options = {}, const TrackingOptions& tracking = {});
+
+  /// One camera frame. `motion`: the body's motion since the previous call's frame (nullopt:
+  /// unknown; the regions are padded by pad_fraction_without_motion instead). Never throws for
+  /// a bad image.
+  LocalizationFrame Localize(const cv::Mat& image, double stamp_s,
+                             const std::optional<BodyMotion>& motion = std::nullopt);
+
+  /// Forgets the tracks: the next frame is a full-frame search.
+  void Reset();
+
+  const MarkerLocalizer& localizer() const { return localizer_; }
+  const TrackingOptions& tracking() const { return tracking_; }
+
+  /// The region where `layout` at pose (q_Copt_F, p_Copt_F) appears, padded by pad_fraction;
+  /// nullopt when none of its markers would be in the image.
+  std::optional<SearchRegion> PredictRegion(const MarkerLayout& layout,
+                                            const Eigen::Isometry3d& T_Copt_F,
+                                            double pad_fraction) const;
+
+ private:
+  struct Track {
+    bool active = false;
+    Eigen::Isometry3d T_Copt_F = Eigen::Isometry3d::Identity();
+  };
+
+  MarkerLocalizer localizer_;
+  TrackingOptions tracking_;
+  std::vector<Track> tracks_;
+  int frames_since_full_ = 0;
+};
+
+}  // namespace cbfnav::estimation
