@@ -33,11 +33,13 @@ struct DetectorOptions {
   /// which makes it skip markers smaller than that fraction of the image (docs/estimation.md).
   bool use_aruco3 = false;
   double aruco3_min_marker_ratio = 0.0;
-  /// Adaptive-threshold window sizes tried, px (OpenCV's adaptiveThreshWinSize*). OpenCV's
-  /// default 3..23 step 10 thresholds three times; 7 and 17 found the same markers in the
-  /// rendered tests at two thirds of the cost.
-  int threshold_window_min_px = 7;
-  int threshold_window_max_px = 17;
+  /// Adaptive-threshold window sizes tried, px (OpenCV's adaptiveThreshWinSize*). Each window
+  /// is a whole threshold + contour search, most of the detection's cost. OpenCV's default
+  /// 3..23 step 10 searches three times; one 19 px window found the same markers as OpenCV's
+  /// three on the real photos of tests/data and the rendered set at a third of the cost
+  /// (docs/estimation.md).
+  int threshold_window_min_px = 19;
+  int threshold_window_max_px = 19;
   int threshold_window_step_px = 10;
   double min_marker_perimeter_rate = 0.03;  ///< smallest marker perimeter / image's larger side
   int subpix_window_px = 5;                 ///< OpenCV's cornerRefinementWinSize (kSubpix only)
