@@ -1,9 +1,9 @@
 #include "repeat_timing.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <opencv2/core/utility.hpp>
 #include <string>
@@ -24,9 +24,12 @@ json Stats(const std::vector<double>& samples_us) {
           {"p90", Percentile(samples_us, 0.9) / 1000.0}};
 }
 
-double MicrosecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
-      .count();
+// The calling thread's CPU time, us: on a loaded machine the wall clock also counts the time
+// other processes held the core.
+double ThreadCpuUs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
 }
 
 }  // namespace
@@ -46,15 +49,15 @@ json RepeatTiming(const estimation::MarkerLocalizer& localizer, const cv::Mat& i
   std::size_t stock_found = compare_opencv ? stock.Detect(image, dictionaries).size() : 0;
   std::map<std::string, std::vector<double>> us;
   for (int pass = 0; pass < passes; ++pass) {
-    auto start = std::chrono::steady_clock::now();
+    double start = ThreadCpuUs();
     const estimation::LocalizationFrame frame = localizer.Localize(image);
-    us["total"].push_back(MicrosecondsSince(start));
+    us["total"].push_back(ThreadCpuUs() - start);
     const json steps = FrameTimingJson(frame);
     for (const auto& [step, value] : steps.items()) us[step].push_back(value.get<double>());
     if (compare_opencv) {  // interleaved, so that a change of load hits both alike
-      start = std::chrono::steady_clock::now();
+      start = ThreadCpuUs();
       stock_found = stock.Detect(image, dictionaries).size();
-      us["opencv"].push_back(MicrosecondsSince(start));
+      us["opencv"].push_back(ThreadCpuUs() - start);
     }
   }
   json out{{"passes", passes}, {"threads", cv::getNumThreads()}};

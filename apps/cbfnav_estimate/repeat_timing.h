@@ -10,9 +10,10 @@
 namespace cbfnav::app {
 
 /// Localizes `image` once to warm up, then `passes` times, timing each step (detect, PnP,
-/// refine, covariance, and the whole Localize). With compare_opencv, also times OpenCV's stock
+/// refine, covariance: wall clock, as the localizer reports them) and the whole Localize
+/// ("total": the thread's CPU time, so that other load on the machine does not count). With compare_opencv, also times OpenCV's stock
 /// detectMarkers (default parameters, once per dictionary of the layouts) on the same image in
-/// the same run. JSON: {"passes", "threads", "<step>_ms": {"median", "p90"}, ...}.
+/// the same run, interleaved with cbfnav's passes (CPU time too). JSON: {"passes", "threads", "<step>_ms": {"median", "p90"}, ...}.
 json RepeatTiming(const estimation::MarkerLocalizer& localizer, const cv::Mat& image, int passes,
                   bool compare_opencv);
 

@@ -14,6 +14,9 @@ endforeach()
 cbfnav_add_test(estimation_renderer_test SOURCES renderer_test.cc
   LIBS cbfnav::sim ${OpenCV_LIBS} LABELS estimation)
 target_compile_definitions(estimation_renderer_test PRIVATE ${estimation_test_defs})
+cbfnav_add_test(estimation_renderer_reference_test SOURCES renderer_reference_test.cc
+  LIBS cbfnav::sim ${OpenCV_LIBS} LABELS estimation)
+target_compile_definitions(estimation_renderer_reference_test PRIVATE ${estimation_test_defs})
 
 cbfnav_add_test(estimation_real_photo_test SOURCES real_photo_test.cc
   LIBS cbfnav::estimation ${OpenCV_LIBS} LABELS estimation)

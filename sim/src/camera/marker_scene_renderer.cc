@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -20,8 +22,9 @@ constexpr int kMarginCells = 2;     // white texels around each marker texture, 
 // A float albedo image and its pyramid (cv::pyrDown: texel j of level k is centred on
 // level-0 continuous coordinate 2^k j + 0.5).
 struct MipTexture {
-  std::vector<cv::Mat> levels;  // CV_32F
-  double texel_m = 0.0;         // level-0 texel size
+  std::vector<cv::Mat> levels;       // CV_32F
+  std::vector<float> inverse_scale;  // 2^-level
+  double texel_m = 0.0;              // level-0 texel size
 
   void Build(const cv::Mat& level0, int min_size) {
     levels = {level0};
@@ -30,52 +33,72 @@ struct MipTexture {
       cv::pyrDown(levels.back(), next);
       levels.push_back(next);
     }
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+      inverse_scale.push_back(1.0f / static_cast<float>(1 << l));
+    }
   }
 };
 
-float Bilinear(const cv::Mat& m, float x, float y, bool wrap) {
-  const int x0 = static_cast<int>(std::floor(x));
-  const int y0 = static_cast<int>(std::floor(y));
+// floor for the texture coordinates (std::floor is a library call on the hot path).
+inline int FloorInt(float x) {
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<float>(i));
+}
+
+inline float Bilinear(const cv::Mat& m, float x, float y, bool wrap) {
+  const int x0 = FloorInt(x);
+  const int y0 = FloorInt(y);
   const float fx = x - x0, fy = y - y0;
-  auto at = [&](int xi, int yi) {
-    if (wrap) {  // power-of-two sizes (the ground texture): wrap by masking
-      xi &= m.cols - 1;
-      yi &= m.rows - 1;
-    } else {
-      xi = std::clamp(xi, 0, m.cols - 1);
-      yi = std::clamp(yi, 0, m.rows - 1);
-    }
-    return m.ptr<float>(yi)[xi];
-  };
-  const float top = at(x0, y0) + fx * (at(x0 + 1, y0) - at(x0, y0));
-  const float bottom = at(x0, y0 + 1) + fx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+  int xa = x0, xb = x0 + 1, ya = y0, yb = y0 + 1;
+  if (wrap) {  // power-of-two sizes (the ground texture): wrap by masking
+    xa &= m.cols - 1;
+    xb &= m.cols - 1;
+    ya &= m.rows - 1;
+    yb &= m.rows - 1;
+  } else {
+    xa = std::clamp(xa, 0, m.cols - 1);
+    xb = std::clamp(xb, 0, m.cols - 1);
+    ya = std::clamp(ya, 0, m.rows - 1);
+    yb = std::clamp(yb, 0, m.rows - 1);
+  }
+  const float* ra = m.ptr<float>(ya);
+  const float* rb = m.ptr<float>(yb);
+  const float top = ra[xa] + fx * (ra[xb] - ra[xa]);
+  const float bottom = rb[xa] + fx * (rb[xb] - rb[xa]);
   return top + fy * (bottom - top);
 }
 
-// log2 to ~0.01 (enough to pick a mip level): exponent bits plus a quadratic in the mantissa.
-float FastLog2(float x) {
-  int exponent = 0;
-  const float m = std::frexp(x, &exponent);  // x = m 2^e, m in [0.5, 1)
-  return static_cast<float>(exponent) - 2.0f + m * (4.0f - 1.3333333f * m) - 0.6666667f;
+// log2 to ~0.01 (enough to pick a mip level), from the float's bits: with x = M 2^E,
+// M in [1, 2), it is E - 1 + M (2 - M / 3) - 2/3 (a quadratic in the mantissa).
+inline float FastLog2(float x) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int exponent = static_cast<int>((bits >> 23) & 0xff) - 127;
+  bits = (bits & 0x007fffffu) | 0x3f800000u;  // the mantissa M in [1, 2)
+  float mantissa;
+  std::memcpy(&mantissa, &bits, sizeof mantissa);
+  return static_cast<float>(exponent) - 1.0f + mantissa * (2.0f - 0.33333333f * mantissa) -
+         0.6666667f;
 }
 
-// Trilinear lookup at level-0 continuous texel coordinates (cx, cy) for a pixel footprint of
-// `footprint_texels` level-0 texels. The level is chosen one finer than the footprint (texels
-// of half a pixel): plain trilinear mipmapping blurs edges by about a pixel, more than a real
-// lens and pixel do, which biases sub-pixel corners inward.
-float Sample(const MipTexture& t, float cx, float cy, float footprint_texels, bool wrap) {
+// Trilinear lookup at level-0 continuous texel coordinates (cx, cy) at mip `level` (log2 of the
+// footprint in level-0 texels, before the bias). The level is chosen one finer than the
+// footprint (texels of half a pixel): plain trilinear mipmapping blurs edges by about a pixel,
+// more than a real lens and pixel do, which biases sub-pixel corners inward.
+inline float Sample(const MipTexture& t, float cx, float cy, float log2_footprint, bool wrap) {
   constexpr float kLodBias = -1.0f;
-  const float level = std::clamp(FastLog2(std::max(footprint_texels, 1e-6f)) + kLodBias, 0.0f,
-                                 static_cast<float>(t.levels.size() - 1));
+  const float level =
+      std::clamp(log2_footprint + kLodBias, 0.0f, static_cast<float>(t.levels.size() - 1));
   const int l0 = static_cast<int>(level);
   const int l1 = std::min(l0 + 1, static_cast<int>(t.levels.size()) - 1);
   auto at_level = [&](int l) {
-    const float scale = 1.0f / static_cast<float>(1 << l);
+    const float scale = t.inverse_scale[l];
     return Bilinear(t.levels[l], (cx - 0.5f) * scale, (cy - 0.5f) * scale, wrap);
   };
   const float a = at_level(l0);
-  if (l1 == l0) return a;
-  return a + (level - l0) * (at_level(l1) - a);
+  const float weight = level - static_cast<float>(l0);
+  if (l1 == l0 || weight == 0.0f) return a;  // e.g. a footprint finer than level 0
+  return a + weight * (at_level(l1) - a);
 }
 
 struct PadMarker {
@@ -83,6 +106,8 @@ struct PadMarker {
   Eigen::Matrix2f R_L_A;  // in-plane rotation of the marker frame
   float half_texture_m = 0.0f;
   float corner_offset_texels = 0.0f;  // continuous coordinate of the marker edge
+  float inverse_texel = 0.0f;         // 1 / texel size, 1/m
+  float inverse_f_texel = 0.0f;       // 1 / (focal length x texel size)
   MipTexture texture;
 };
 
@@ -91,6 +116,37 @@ struct Pad {
   float pad_min[2], pad_max[2];      // white quiet zone, in L
   float plate_min[2], plate_max[2];  // dark robot top, in L
   std::vector<PadMarker> markers;
+  // A grid over the white pad: per cell, the markers (in list order) whose texture square may
+  // cover a point of it, so a pixel tests one or two markers instead of all.
+  float cell_m = 1.0f;
+  int grid_x = 0, grid_y = 0;
+  std::vector<int> cell_start;  // grid_x * grid_y + 1 offsets into cell_markers
+  std::vector<int> cell_markers;
+
+  void BuildGrid() {
+    float half = 0.0f;
+    for (const PadMarker& m : markers) half = std::max(half, m.half_texture_m);
+    cell_m = std::max(half, 1e-3f);
+    grid_x = std::max(1, static_cast<int>(std::ceil((pad_max[0] - pad_min[0]) / cell_m)));
+    grid_y = std::max(1, static_cast<int>(std::ceil((pad_max[1] - pad_min[1]) / cell_m)));
+    cell_start.assign(1, 0);
+    cell_markers.clear();
+    for (int gy = 0; gy < grid_y; ++gy) {
+      for (int gx = 0; gx < grid_x; ++gx) {
+        const float x0 = pad_min[0] + gx * cell_m, y0 = pad_min[1] + gy * cell_m;
+        for (int k = 0; k < static_cast<int>(markers.size()); ++k) {
+          // The texture square lies within its circumscribed circle: keep the marker when that
+          // circle reaches the cell.
+          const PadMarker& m = markers[k];
+          const float r = m.half_texture_m * 1.4143f;
+          const float dx = std::max({x0 - m.centre_L.x(), 0.0f, m.centre_L.x() - x0 - cell_m});
+          const float dy = std::max({y0 - m.centre_L.y(), 0.0f, m.centre_L.y() - y0 - cell_m});
+          if (dx * dx + dy * dy <= r * r) cell_markers.push_back(k);
+        }
+        cell_start.push_back(static_cast<int>(cell_markers.size()));
+      }
+    }
+  }
 };
 
 // A plane in the camera frame for one frame: points o + s1 e1 + s2 e2, normal n.
@@ -138,7 +194,11 @@ cv::Mat MakeGroundTexture(std::uint64_t seed) {
 struct MarkerSceneRenderer::Scene {
   std::vector<Pad> pads;
   MipTexture ground;
-  cv::Mat ray_x, ray_y;  // CV_32F: normalized ray [x, y, 1] of each pixel in Copt
+  // Per pixel, computed once: the normalized ray [x, y, 1] in Copt and |ray|^1.5 (the
+  // footprint's dependence on the ray's obliquity).
+  cv::Mat ray_x, ray_y, ray_norm15;  // CV_32F
+  // Standard normal read noise, drawn once; each frame's rows start at random offsets.
+  std::vector<float> noise_table;
   cv::RNG rng;
 };
 
@@ -199,10 +259,19 @@ MarkerSceneRenderer::MarkerSceneRenderer(const estimation::CameraModel& camera,
       pad.plate_min[a] = pad.pad_min[a] - static_cast<float>(options.plate_margin_m);
       pad.plate_max[a] = pad.pad_max[a] + static_cast<float>(options.plate_margin_m);
     }
+    pad.BuildGrid();
     scene_->pads.push_back(std::move(pad));
   }
   scene_->ground.Build(MakeGroundTexture(options.seed), 8);
   scene_->ground.texel_m = options.ground_texel_m;
+  const CameraIntrinsics& intrinsics = camera_.intrinsics();
+  const float f = static_cast<float>(0.5 * (intrinsics.fx_px + intrinsics.fy_px));
+  for (Pad& pad : scene_->pads) {
+    for (PadMarker& m : pad.markers) {
+      m.inverse_texel = static_cast<float>(1.0 / m.texture.texel_m);
+      m.inverse_f_texel = m.inverse_texel / f;
+    }
+  }
 
   // Ray of every pixel, by OpenCV's own undistortion (iterated to 1e-6 px).
   const CameraIntrinsics& k = camera_.intrinsics();
@@ -217,12 +286,21 @@ MarkerSceneRenderer::MarkerSceneRenderer(const estimation::CameraModel& camera,
                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-6));
   scene_->ray_x.create(k.height_px, k.width_px, CV_32F);
   scene_->ray_y.create(k.height_px, k.width_px, CV_32F);
+  scene_->ray_norm15.create(k.height_px, k.width_px, CV_32F);
   for (int v = 0, i = 0; v < k.height_px; ++v) {
     for (int u = 0; u < k.width_px; ++u, ++i) {
-      scene_->ray_x.at<float>(v, u) = static_cast<float>(rays[i].x);
-      scene_->ray_y.at<float>(v, u) = static_cast<float>(rays[i].y);
+      const float x = static_cast<float>(rays[i].x), y = static_cast<float>(rays[i].y);
+      scene_->ray_x.at<float>(v, u) = x;
+      scene_->ray_y.at<float>(v, u) = y;
+      const float norm = std::sqrt(x * x + y * y + 1.0f);
+      scene_->ray_norm15.at<float>(v, u) = norm * std::sqrt(norm);
     }
   }
+  // Four images' worth of noise: rows of a frame start at independent random offsets.
+  scene_->noise_table.resize(static_cast<std::size_t>(4 * k.width_px) * k.height_px);
+  cv::Mat table(1, static_cast<int>(scene_->noise_table.size()), CV_32F,
+                scene_->noise_table.data());
+  scene_->rng.fill(table, cv::RNG::NORMAL, 0.0, 1.0);
 }
 
 cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const RenderEffects& effects) {
@@ -239,20 +317,25 @@ cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const Render
   const float plate = static_cast<float>(options_.plate_albedo);
   const float gain = static_cast<float>(255.0 * effects.exposure_gain);
   const Scene& scene = *scene_;
+  const float ground_inverse_texel = static_cast<float>(1.0 / scene.ground.texel_m);
+  const float ground_inverse_f_texel = ground_inverse_texel / f;
   cv::Mat radiance(k.height_px, k.width_px, CV_32F);
 
   auto shade_rows = [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       const float* rx = scene.ray_x.ptr<float>(v);
       const float* ry = scene.ray_y.ptr<float>(v);
+      const float* rn15 = scene.ray_norm15.ptr<float>(v);
       float* out = radiance.ptr<float>(v);
       for (int u = 0; u < k.width_px; ++u) {
         const Eigen::Vector3f r(rx[u], ry[u], 1.0f);
-        const float r_norm = r.norm();
         float best = std::numeric_limits<float>::max();
         float albedo = 0.4f;  // nothing hit (horizon): overcast sky seen through haze
-        auto footprint_m = [&](float lambda, float n_r) {
-          return lambda * r_norm / (f * std::sqrt(std::abs(n_r) / r_norm));
+        // log2 of the pixel's footprint on a plane hit at distance lambda along the ray, in
+        // texels: lambda |r| / (f sqrt(|n.r| / |r|)) / texel.
+        auto log2_footprint = [&](float lambda, float n_r, float inverse_f_texel) {
+          const float x = lambda * rn15[u] * inverse_f_texel / std::sqrt(std::abs(n_r));
+          return FastLog2(std::max(x, 1e-6f));
         };
         for (std::size_t p = 0; p < scene.pads.size(); ++p) {
           const PlaneInCamera& plane = pad_planes[p];
@@ -274,14 +357,17 @@ cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const Render
             continue;
           }
           albedo = white;
-          for (const PadMarker& m : pad.markers) {
+          const int gx = std::min(static_cast<int>((s1 - pad.pad_min[0]) / pad.cell_m), pad.grid_x - 1);
+          const int gy = std::min(static_cast<int>((s2 - pad.pad_min[1]) / pad.cell_m), pad.grid_y - 1);
+          const int cell = gy * pad.grid_x + gx;
+          for (int c = pad.cell_start[cell]; c < pad.cell_start[cell + 1]; ++c) {
+            const PadMarker& m = pad.markers[pad.cell_markers[c]];
             const Eigen::Vector2f a = m.R_L_A.transpose() * (Eigen::Vector2f(s1, s2) - m.centre_L);
             if (std::abs(a.x()) > m.half_texture_m || std::abs(a.y()) > m.half_texture_m) continue;
-            const float texel = static_cast<float>(m.texture.texel_m);
             // Marker frame A: x right, y toward the printed bottom = texture column, row.
-            const float cx = (a.x() + m.half_texture_m) / texel;
-            const float cy = (a.y() + m.half_texture_m) / texel;
-            albedo = Sample(m.texture, cx, cy, footprint_m(lambda, n_r) / texel, false);
+            const float cx = (a.x() + m.half_texture_m) * m.inverse_texel;
+            const float cy = (a.y() + m.half_texture_m) * m.inverse_texel;
+            albedo = Sample(m.texture, cx, cy, log2_footprint(lambda, n_r, m.inverse_f_texel), false);
             break;
           }
         }
@@ -289,11 +375,10 @@ cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const Render
           const float n_r = ground.n.dot(r);
           const float lambda = std::abs(n_r) > 1e-6f ? ground.n_o / n_r : -1.0f;
           if (lambda > 0.0f) {
-            const float texel = static_cast<float>(scene.ground.texel_m);
             const float s1 = lambda * ground.e1.dot(r) - ground.e1_o;
             const float s2 = lambda * ground.e2.dot(r) - ground.e2_o;
-            albedo = Sample(scene.ground, s1 / texel, s2 / texel, footprint_m(lambda, n_r) / texel,
-                            true);
+            albedo = Sample(scene.ground, s1 * ground_inverse_texel, s2 * ground_inverse_texel,
+                            log2_footprint(lambda, n_r, ground_inverse_f_texel), true);
           }
         }
         out[u] = albedo * gain;
@@ -307,8 +392,11 @@ cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const Render
   }
 
   if (options_.optics_blur_px > 0.0) {
-    cv::GaussianBlur(radiance, radiance, cv::Size(0, 0), options_.optics_blur_px, 0.0,
-                     cv::BORDER_REPLICATE);
+    // Beyond 3 sigma the kernel's weights are below 1 %: at the default 0.5 px a 3-tap kernel
+    // instead of OpenCV's 5-tap default for float images.
+    const int half = std::max(1, static_cast<int>(std::ceil(3.0 * options_.optics_blur_px)));
+    cv::GaussianBlur(radiance, radiance, cv::Size(2 * half + 1, 2 * half + 1),
+                     options_.optics_blur_px, 0.0, cv::BORDER_REPLICATE);
   }
   if (effects.T_W_D_exposure_start) {
     // Streak of the surface point on the principal ray (a robot's top or the ground) between
@@ -346,13 +434,21 @@ cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const Render
       }
     }
   }
-  if (options_.noise_sigma_dn > 0.0) {
-    cv::Mat noise(radiance.size(), CV_32F);
-    scene_->rng.fill(noise, cv::RNG::NORMAL, 0.0, options_.noise_sigma_dn);
-    radiance += noise;
+  // Read noise (rows of the drawn-once table from random offsets), rounding and saturation to
+  // 8 bits in one pass.
+  cv::Mat image(radiance.size(), CV_8U);
+  const float sigma = static_cast<float>(options_.noise_sigma_dn);
+  const int table_rows = static_cast<int>(scene_->noise_table.size()) - radiance.cols;
+  for (int v = 0; v < radiance.rows; ++v) {
+    const float* in = radiance.ptr<float>(v);
+    uchar* px = image.ptr<uchar>(v);
+    if (sigma > 0.0f) {
+      const float* noise = scene_->noise_table.data() + scene_->rng.uniform(0, table_rows);
+      for (int u = 0; u < radiance.cols; ++u) px[u] = cv::saturate_cast<uchar>(in[u] + sigma * noise[u]);
+    } else {
+      for (int u = 0; u < radiance.cols; ++u) px[u] = cv::saturate_cast<uchar>(in[u]);
+    }
   }
-  cv::Mat image;
-  radiance.convertTo(image, CV_8U);  // rounds and saturates to [0, 255]
   return image;
 }
 
