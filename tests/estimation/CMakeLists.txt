@@ -42,3 +42,10 @@ add_test(NAME estimation_cli_bad_camera_file
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(estimation_cli_bad_camera_file PROPERTIES LABELS estimation
   PASS_REGULAR_EXPRESSION "target_marker.yaml: camera_matrix: missing")
+
+# cbfnav-estimate --video on a video file of rendered frames, against the true poses (issue 14).
+cbfnav_add_test(estimation_video_cli_test SOURCES video_cli_test.cc
+  LIBS cbfnav::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json LABELS estimation)
+target_compile_definitions(estimation_video_cli_test PRIVATE ${estimation_test_defs}
+  CBFNAV_ESTIMATE_PATH="$<TARGET_FILE:cbfnav_estimate>")
+add_dependencies(estimation_video_cli_test cbfnav_estimate)

@@ -32,6 +32,8 @@ std::string CameraSensingParams::Validate() const {
                       true_camera->intrinsics().height_px != camera.intrinsics().height_px)) {
     return "true_camera: its image size must be the estimator's camera's";
   }
+  if (std::string why = tracking.Validate(); !why.empty()) return "tracking." + why;
+  if (std::string why = imu.Validate(); !why.empty()) return "imu." + why;
   if (base_layout.frame != "W") return "base_layout.frame must be W, not '" + base_layout.frame + "'";
   if (target_layout.frame != "T") {
     return "target_layout.frame must be T, not '" + target_layout.frame + "'";
@@ -46,8 +48,15 @@ Eigen::Isometry3d BodyPose(const PlantState& state) {
   return T_W_D;
 }
 
+// The IMU the tracker reads has its own noise stream, derived from the render seed.
+ImuParams TrackingImu(const CameraSensingParams& params) {
+  ImuParams imu = params.imu;
+  imu.seed = params.render.seed ^ 0x5bd1e995u;
+  return imu;
+}
+
 CameraPoseSource::CameraPoseSource(const CameraSensingParams& params, const World& world)
-    : params_(params), world_(&world), clock_(params.rate_hz) {
+    : params_(params), world_(&world), clock_(params.rate_hz), imu_(TrackingImu(params)) {
   if (std::string why = params_.Validate(); !why.empty()) {
     throw std::invalid_argument("camera sensing: " + why);
   }
@@ -61,10 +70,10 @@ CameraPoseSource::CameraPoseSource(const CameraSensingParams& params, const Worl
   // The renderer sees the truth; the localizer below gets only the believed camera.
   renderer_ = std::make_unique<MarkerSceneRenderer>(params_.true_camera.value_or(params_.camera),
                                                     std::move(robots), render);
-  localizer_ = std::make_unique<estimation::MarkerLocalizer>(
+  localizer_ = std::make_unique<estimation::TrackingLocalizer>(
       params_.camera, std::vector<estimation::MarkerLayout>{params_.base_layout,
                                                             params_.target_layout},
-      params_.localizer);
+      params_.localizer, params_.tracking);
 }
 
 CameraPoseSource::~CameraPoseSource() = default;
@@ -74,7 +83,10 @@ void CameraPoseSource::Reset() {
   head_ = count_ = 0;
   last_T_W_D_.reset();
   render_time_s_ = estimate_time_s_ = 0.0;
-  frames_ = 0;
+  frames_ = full_frames_ = 0;
+  localizer_->Reset();
+  imu_.Reset();
+  last_imu_.reset();
 }
 
 std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,
@@ -96,10 +108,24 @@ std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,
       auto t0 = std::chrono::steady_clock::now();
       const cv::Mat image = renderer_->Render(T_W_D, effects);
       render_time_s_ += SecondsSince(t0);
+      // The body's motion since the last frame from the IMU: R_Dprev_D from the two attitudes,
+      // p_Dprev_D from the mean velocity over the interval.
+      std::optional<estimation::BodyMotion> motion;
+      const std::optional<core::InertialState> imu = imu_.Poll(t_s, truth);
+      if (imu && last_imu_) {
+        const Eigen::Quaterniond q_W_Dprev = last_imu_->q_i_D.normalized();
+        estimation::BodyMotion m;
+        m.q_Dprev_D = q_W_Dprev.conjugate() * imu->q_i_D.normalized();
+        m.p_Dprev_D = q_W_Dprev.conjugate() *
+                      (0.5 * (imu->v_i + last_imu_->v_i) * (imu->stamp_s - last_imu_->stamp_s));
+        motion = m;
+      }
+      if (imu) last_imu_ = imu;
       t0 = std::chrono::steady_clock::now();
-      const estimation::LocalizationFrame frame = localizer_->Localize(image, t_s);
+      const estimation::LocalizationFrame frame = localizer_->Localize(image, t_s, motion);
       estimate_time_s_ += SecondsSince(t0);
       ++frames_;
+      full_frames_ += frame.full_frame;
       if (observer_) observer_(image, frame);
       in_flight_[(head_ + count_) % kCapacity] = estimation::ToRelativePoseMeasurement(frame);
       ++count_;

@@ -10,8 +10,10 @@
 #include "cbfnav/estimation/camera_model.h"
 #include "cbfnav/estimation/marker_layout.h"
 #include "cbfnav/estimation/marker_localizer.h"
+#include "cbfnav/estimation/tracking_localizer.h"
 #include "cbfnav/sim/camera/marker_scene_renderer.h"
 #include "cbfnav/sim/plant/world.h"
+#include "cbfnav/sim/sensors/imu_sensor.h"
 #include "cbfnav/sim/sensors/relative_pose_source.h"
 #include "cbfnav/sim/sensors/sample_clock.h"
 
@@ -32,6 +34,11 @@ struct CameraSensingParams {
   estimation::MarkerLayout target_layout;  ///< frame "T"
   CameraRenderOptions render;
   estimation::LocalizerOptions localizer;
+  /// Region-of-interest tracking between frames (full_frame_every = 1: every frame searched
+  /// whole). The motion between frames comes from the flight controller's IMU attitude and
+  /// velocity (`imu`, its own noise), as on the companion computer.
+  estimation::TrackingOptions tracking;
+  ImuParams imu;
 
   std::string Validate() const;
 };
@@ -58,18 +65,22 @@ class CameraPoseSource final : public RelativePoseSource {
   std::string_view name() const override { return "camera"; }
 
   void set_frame_observer(FrameObserver observer) { observer_ = std::move(observer); }
-  const estimation::MarkerLocalizer& localizer() const { return *localizer_; }
+  const estimation::MarkerLocalizer& localizer() const { return localizer_->localizer(); }
 
   /// Wall time spent rendering and estimating, s (for the mission's timing report).
   double render_time_s() const { return render_time_s_; }
   double estimate_time_s() const { return estimate_time_s_; }
   int frames() const { return frames_; }
+  /// Frames whose search was the whole image (the rest were tracked in regions).
+  int full_frames() const { return full_frames_; }
 
  private:
   CameraSensingParams params_;
   const World* world_;
   std::unique_ptr<MarkerSceneRenderer> renderer_;
-  std::unique_ptr<estimation::MarkerLocalizer> localizer_;
+  std::unique_ptr<estimation::TrackingLocalizer> localizer_;
+  ImuSensor imu_;
+  std::optional<core::InertialState> last_imu_;
   SampleClock clock_;
   std::array<core::RelativePoseMeasurement, kCapacity> in_flight_;
   int head_ = 0;
@@ -80,6 +91,7 @@ class CameraPoseSource final : public RelativePoseSource {
   double render_time_s_ = 0.0;
   double estimate_time_s_ = 0.0;
   int frames_ = 0;
+  int full_frames_ = 0;
 };
 
 /// The true body pose T_W^D of a plant state.
