@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <numeric>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 
 #include "cbfnav/estimation/marker_localizer.h"
 #include "test_scene.h"
@@ -66,6 +68,59 @@ TEST(RealPhoto, EachMarkerAndTheWholeSheetGiveOneConsistentPose) {
     const Eigen::Vector3d centre_alone = e.q_Copt_F * m.T_L_A.translation() + e.p_Copt_F;
     EXPECT_LT((centre_alone - centre_from_sheet).norm(), 0.05 * centre_from_sheet.norm())
         << "id " << m.id;
+  }
+}
+
+// OpenCV's ChArUco tutorial photo with its published calibration: every one of the board's 17
+// markers, and one pose of the board through all 68 corners, with its corners fitted more
+// tightly than OpenCV's unrefined ones fit the same pose.
+TEST(RealPhoto, ChArUcoBoardGivesAllMarkersAndASubPixelFit) {
+  const cv::Mat image =
+      cv::imread(testing::Config("tests/data/charuco_tutorial_original.jpg"), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(image.empty());
+  const CameraModel camera = LoadCameraYaml(testing::Config("tests/data/charuco_tutorial_camera.yml"));
+  const MarkerLayout board =
+      LoadLayoutYaml(testing::Config("tests/data/charuco_tutorial_board_layout.yaml"));
+  const auto ours = MarkerDetector().Detect(image, board.dictionary);
+  std::vector<int> ids;
+  for (const auto& d : ours) ids.push_back(d.id);
+  std::sort(ids.begin(), ids.end());
+  std::vector<int> all(17);
+  std::iota(all.begin(), all.end(), 0);
+  EXPECT_EQ(ids, all);
+  const LayoutPoseEstimate e = EstimateLayoutPose(ours, board, camera);
+  ASSERT_TRUE(e.valid()) << ToString(e.status);
+  EXPECT_EQ(e.corners_used, 68);
+  EXPECT_EQ(e.corners_rejected, 0);
+  EXPECT_LT(e.rms_refined_px, 0.6);
+  // OpenCV's stock corners (no refinement) fit the same board worse.
+  const auto stock = MarkerDetector(DetectorOptions::OpenCvDefaults()).Detect(image, board.dictionary);
+  const LayoutPoseEstimate s = EstimateLayoutPose(stock, board, camera);
+  ASSERT_TRUE(s.valid());
+  EXPECT_GT(s.rms_refined_px, 1.5 * e.rms_refined_px);
+  // About 0.3-0.5 m from the camera (0.2 x 0.28 m board filling most of a 54 degree view).
+  EXPECT_GT(e.p_Copt_F.z(), 0.2);
+  EXPECT_LT(e.p_Copt_F.z(), 0.6);
+}
+
+// The tutorial's annotated copies (OpenCV's drawings burnt into the photo): cbfnav finds at least
+// the markers stock detectMarkers finds, and nothing that is not on the board.
+TEST(RealPhoto, AnnotatedChArUcoPhotosGiveAtLeastOpenCvsMarkersAndNoFalseOnes) {
+  for (const char* name : {"charuco_tutorial_occlusion_annotated.jpg",
+                           "charuco_tutorial_axis_annotated.jpg",
+                           "charuco_tutorial_corners_annotated.jpg"}) {
+    const cv::Mat image =
+        cv::imread(testing::Config(std::string("tests/data/") + name), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(image.empty()) << name;
+    std::set<int> ours, stock;
+    for (const auto& d : MarkerDetector().Detect(image, "DICT_6X6_250")) ours.insert(d.id);
+    for (const auto& d :
+         MarkerDetector(DetectorOptions::OpenCvDefaults()).Detect(image, "DICT_6X6_250")) {
+      stock.insert(d.id);
+    }
+    EXPECT_TRUE(std::includes(ours.begin(), ours.end(), stock.begin(), stock.end())) << name;
+    EXPECT_GE(ours.size(), 3u) << name;
+    for (int id : ours) EXPECT_LT(id, 17) << name;
   }
 }
 
