@@ -42,7 +42,7 @@ int RunVideo(const VideoOptions& o) {
     return 2;
   }
   estimation::TrackingOptions tracking;
-  if (!o.tracking) tracking.full_frame_every = 1;
+  if (!o.tracking) tracking.full_frame_every = tracking.search_untracked_every = 1;
   std::optional<estimation::TrackingLocalizer> localizer;
   try {
     const auto camera = estimation::LoadCameraYaml(o.camera_path,

@@ -18,6 +18,12 @@ std::string TrackingOptions::Validate() const {
   if (full_frame_every < 1 || full_frame_every > 100000) {
     return OutOfRange("full_frame_every", full_frame_every, "[1, 100000]");
   }
+  if (search_untracked_every < 1 || search_untracked_every > full_frame_every) {
+    return OutOfRange("search_untracked_every", search_untracked_every, "[1, full_frame_every]");
+  }
+  if (reacquire_frames < 0 || reacquire_frames > 100000) {
+    return OutOfRange("reacquire_frames", reacquire_frames, "[0, 100000]");
+  }
   if (!(pad_px >= 0.0 && pad_px <= 1000.0)) return OutOfRange("pad_px", pad_px, "[0, 1000]");
   if (!(pad_fraction >= 0.0 && pad_fraction <= 10.0)) {
     return OutOfRange("pad_fraction", pad_fraction, "[0, 10]");
@@ -42,7 +48,7 @@ TrackingLocalizer::TrackingLocalizer(CameraModel camera, std::vector<MarkerLayou
 }
 
 void TrackingLocalizer::Reset() {
-  for (Track& t : tracks_) t.active = false;
+  for (Track& t : tracks_) t = Track{};
   frames_since_full_ = 0;
 }
 
@@ -115,7 +121,13 @@ LocalizationFrame TrackingLocalizer::Localize(const cv::Mat& image, double stamp
   const std::vector<MarkerLayout>& layouts = localizer_.layouts();
   const bool any_active =
       std::any_of(tracks_.begin(), tracks_.end(), [](const Track& t) { return t.active; });
-  bool full = !any_active || frames_since_full_ + 1 >= tracking_.full_frame_every;
+  const bool all_active =
+      std::all_of(tracks_.begin(), tracks_.end(), [](const Track& t) { return t.active; });
+  const bool recently_lost = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
+    return !t.active && t.frames_since_valid <= tracking_.reacquire_frames;
+  });
+  const int every = all_active ? tracking_.full_frame_every : tracking_.search_untracked_every;
+  bool full = !any_active || recently_lost || frames_since_full_ + 1 >= every;
   LocalizationFrame frame;
   double tracked_detect_us = 0.0;
   if (!full) {
@@ -153,6 +165,7 @@ LocalizationFrame TrackingLocalizer::Localize(const cv::Mat& image, double stamp
   for (std::size_t i = 0; i < layouts.size(); ++i) {
     const LayoutPoseEstimate& e = frame.layouts[i];
     tracks_[i].active = e.valid();
+    tracks_[i].frames_since_valid = e.valid() ? 0 : std::min(tracks_[i].frames_since_valid + 1, 1 << 20);
     if (e.valid()) {
       tracks_[i].T_Copt_F.linear() = e.q_Copt_F.normalized().toRotationMatrix();
       tracks_[i].T_Copt_F.translation() = e.p_Copt_F;

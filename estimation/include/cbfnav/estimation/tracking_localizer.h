@@ -19,8 +19,14 @@ struct BodyMotion {
 /// Region-of-interest tracking.
 struct TrackingOptions {
   /// A full-frame search at least every this many frames (1: every frame, i.e. no tracking).
-  /// Layouts not being tracked (never seen, or lost) are found only by a full-frame search.
   int full_frame_every = 10;
+  /// While some layout is not being tracked (not yet seen, or lost), a full-frame search every
+  /// this many frames (<= full_frame_every): only such a search can find it.
+  int search_untracked_every = 3;
+  /// A layout lost within this many frames is searched on the full frame every frame: a layout
+  /// at the image's edge or under motion blur comes and goes, and each frame it is not searched
+  /// is a frame without its pose.
+  int reacquire_frames = 15;
   /// The predicted region (the layout's markers grown by their quiet zone) is padded by pad_px
   /// plus pad_fraction of its larger side on every side.
   double pad_px = 8.0;
@@ -38,8 +44,9 @@ struct TrackingOptions {
 /// A MarkerLocalizer that follows the layouts from frame to frame: each layout posed in the last
 /// frame is predicted into this one from that pose and the body's motion since, and searched
 /// only in its padded image region, with its own dictionary and one threshold window matched to
-/// its predicted size. A full-frame search runs every full_frame_every frames, when nothing is
-/// tracked, and at once on the same image whenever a tracked layout is not found in its region.
+/// its predicted size. A full-frame search runs every full_frame_every frames (every
+/// search_untracked_every while a layout is not tracked), when nothing is tracked, and at once on
+/// the same image whenever a tracked layout is not found in its region.
 /// Holds the last poses: one instance per camera stream.
 class TrackingLocalizer {
  public:
@@ -68,6 +75,7 @@ class TrackingLocalizer {
  private:
   struct Track {
     bool active = false;
+    int frames_since_valid = 1 << 20;  // "never seen"
     Eigen::Isometry3d T_Copt_F = Eigen::Isometry3d::Identity();
   };
 
