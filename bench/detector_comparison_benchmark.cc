@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cbfnav/estimation/tracking_localizer.h"
+#include "camera_scene.h"
 #include "cbfnav/sim/camera/marker_scene_renderer.h"
 
 namespace {
@@ -26,28 +27,9 @@ namespace {
 using namespace cbfnav;
 using estimation::MarkerDetection;
 
-std::string Config(const std::string& relative) {
-  return std::string(CBFNAV_SOURCE_DIR) + "/" + relative;
-}
-
-Eigen::Isometry3d T_W_T1() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() << 0, 1, 0, -1, 0, 0, 0, 0, 1;
-  T.translation() << 1.1, -0.1, -0.07;
-  return T;
-}
-
-// Body pose with the camera about `height_m` above the base array, turned and tilted by view k;
-// `step` moves it back along one frame of a 1 m/s, 20 deg/s motion (the previous frame).
-Eigen::Isometry3d View(double height_m, int k, double step = 0.0) {
-  Eigen::Isometry3d T_W_D = Eigen::Isometry3d::Identity();
-  T_W_D.linear() = (Eigen::AngleAxisd(0.05 * k + 0.01 * step, Eigen::Vector3d::UnitX()) *
-                    Eigen::AngleAxisd(0.4 * k + 0.01 * step, Eigen::Vector3d::UnitZ()))
-                       .toRotationMatrix();
-  T_W_D.translation() =
-      Eigen::Vector3d(0.01 * k + 0.033 * step, -0.02 * k, -height_m - 0.1 + 0.01 * step);
-  return T_W_D;
-}
+using bench::Config;
+using bench::T_W_T1;
+using bench::View;
 
 constexpr int kViews = 8;
 const double kHeights[2] = {1.0, 2.0};

@@ -13,32 +13,16 @@
 #include <string>
 
 #include "cbfnav/estimation/marker_localizer.h"
+#include "camera_scene.h"
 #include "cbfnav/sim/camera/marker_scene_renderer.h"
 
 namespace {
 
 using namespace cbfnav;
 
-std::string Config(const std::string& relative) {
-  return std::string(CBFNAV_SOURCE_DIR) + "/" + relative;
-}
-
-Eigen::Isometry3d T_W_T1() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() << 0, 1, 0, -1, 0, 0, 0, 0, 1;
-  T.translation() << 1.1, -0.1, -0.07;
-  return T;
-}
-
-// Body pose with the camera `height_m` above the base array's centre, turned and tilted a bit.
-Eigen::Isometry3d View(double height_m, int k) {
-  Eigen::Isometry3d T_W_D = Eigen::Isometry3d::Identity();
-  T_W_D.linear() = (Eigen::AngleAxisd(0.05 * k, Eigen::Vector3d::UnitX()) *
-                    Eigen::AngleAxisd(0.4 * k, Eigen::Vector3d::UnitZ()))
-                       .toRotationMatrix();
-  T_W_D.translation() = Eigen::Vector3d(0.01 * k, -0.02 * k, -height_m - 0.1);
-  return T_W_D;
-}
+using bench::Config;
+using bench::T_W_T1;
+using bench::View;
 
 struct Setup {
   estimation::CameraModel camera;
