@@ -68,7 +68,7 @@ void BM_Render(benchmark::State& state) {
 }
 BENCHMARK(BM_Render)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// Both dictionaries, as the localizer does per frame. Arg 1: ArUco3. Counter recall_2m: the
+// Both dictionaries in one call (one candidate search), as the localizer does per frame. Arg 1: ArUco3. Counter recall_2m: the
 // fraction of the markers wholly in view at 2 m that were detected (checked after the loop).
 void BM_Detect(benchmark::State& state) {
   const int resolution = static_cast<int>(state.range(0));
@@ -80,13 +80,12 @@ void BM_Detect(benchmark::State& state) {
   std::size_t k = 0, found = 0;
   for (auto _ : state) {
     const cv::Mat& image = s.frames_1m[k++ % 8];
-    found += detector.Detect(image, "DICT_6X6_250").size() +
-             detector.Detect(image, "DICT_4X4_250").size();
+    found += detector.Detect(image, std::vector<std::string>{"DICT_6X6_250", "DICT_4X4_250"}).size();
   }
   std::size_t detected_2m = 0, visible_2m = 0;
   for (std::size_t i = 0; i < s.frames_2m.size(); ++i) {
-    auto found_2m = detector.Detect(s.frames_2m[i], "DICT_6X6_250");
-    for (auto& d : detector.Detect(s.frames_2m[i], "DICT_4X4_250")) found_2m.push_back(d);
+    const auto found_2m =
+        detector.Detect(s.frames_2m[i], std::vector<std::string>{"DICT_6X6_250", "DICT_4X4_250"});
     for (const auto& v : s.visible_2m[i]) {
       ++visible_2m;
       for (const auto& d : found_2m) detected_2m += d.id == v.id && d.dictionary == v.dictionary;
