@@ -49,3 +49,6 @@ cbfnav_add_test(estimation_video_cli_test SOURCES video_cli_test.cc
 target_compile_definitions(estimation_video_cli_test PRIVATE ${estimation_test_defs}
   CBFNAV_ESTIMATE_PATH="$<TARGET_FILE:cbfnav_estimate>")
 add_dependencies(estimation_video_cli_test cbfnav_estimate)
+cbfnav_add_test(estimation_tracking_localizer_test SOURCES tracking_localizer_test.cc
+  LIBS cbfnav::sim ${OpenCV_LIBS} LABELS estimation)
+target_compile_definitions(estimation_tracking_localizer_test PRIVATE ${estimation_test_defs})

@@ -35,10 +35,11 @@ struct DetectorOptions {
   double aruco3_min_marker_ratio = 0.0;
   /// Adaptive-threshold window sizes tried, px (OpenCV's adaptiveThreshWinSize*). Each window
   /// is a whole threshold + contour search, most of the detection's cost. OpenCV's default
-  /// 3..23 step 10 searches three times; one 19 px window found the same markers as OpenCV's
-  /// three on the real photos of tests/data and the rendered set at a third of the cost
-  /// (docs/estimation.md).
-  int threshold_window_min_px = 19;
+  /// 3..23 step 10 searches three times; 9 and 19 px find the markers OpenCV's three find on
+  /// the real photos of tests/data (19 px does) and keep the far markers' accuracy on the
+  /// rendered set (9 px does; 19 alone doubled the p90 error past 2.25 m), at two thirds of the
+  /// cost (docs/estimation.md).
+  int threshold_window_min_px = 9;
   int threshold_window_max_px = 19;
   int threshold_window_step_px = 10;
   double min_marker_perimeter_rate = 0.03;  ///< smallest marker perimeter / image's larger side
