@@ -16,6 +16,8 @@ packages=(
   # camera): x264enc (ugly), rtph264pay/depay and udpsrc/sink (good), avdec_h264 (libav).
   gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-plugins-ugly
   gstreamer1.0-libav gstreamer1.0-tools
+  slurm-wlm munge               # the one-node Slurm of tests/slurm (scripts/slurm, issue 15)
+  libapriltag-dev               # AprilTag 3 in bench/detector_comparison_benchmark
 )
 
 missing=()

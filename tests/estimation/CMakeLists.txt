@@ -14,6 +14,9 @@ endforeach()
 cbfnav_add_test(estimation_renderer_test SOURCES renderer_test.cc
   LIBS cbfnav::sim ${OpenCV_LIBS} LABELS estimation)
 target_compile_definitions(estimation_renderer_test PRIVATE ${estimation_test_defs})
+cbfnav_add_test(estimation_renderer_reference_test SOURCES renderer_reference_test.cc
+  LIBS cbfnav::sim ${OpenCV_LIBS} LABELS estimation)
+target_compile_definitions(estimation_renderer_reference_test PRIVATE ${estimation_test_defs})
 
 cbfnav_add_test(estimation_real_photo_test SOURCES real_photo_test.cc
   LIBS cbfnav::estimation ${OpenCV_LIBS} LABELS estimation)
@@ -39,3 +42,13 @@ add_test(NAME estimation_cli_bad_camera_file
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(estimation_cli_bad_camera_file PROPERTIES LABELS estimation
   PASS_REGULAR_EXPRESSION "target_marker.yaml: camera_matrix: missing")
+
+# cbfnav-estimate --video on a video file of rendered frames, against the true poses (issue 14).
+cbfnav_add_test(estimation_video_cli_test SOURCES video_cli_test.cc
+  LIBS cbfnav::sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json LABELS estimation)
+target_compile_definitions(estimation_video_cli_test PRIVATE ${estimation_test_defs}
+  CBFNAV_ESTIMATE_PATH="$<TARGET_FILE:cbfnav_estimate>")
+add_dependencies(estimation_video_cli_test cbfnav_estimate)
+cbfnav_add_test(estimation_tracking_localizer_test SOURCES tracking_localizer_test.cc
+  LIBS cbfnav::sim ${OpenCV_LIBS} LABELS estimation)
+target_compile_definitions(estimation_tracking_localizer_test PRIVATE ${estimation_test_defs})

@@ -4,8 +4,13 @@
 #include <array>
 #include <memory>
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
 #include <string>
 #include <vector>
+
+namespace cv::aruco {
+struct DetectorParameters;
+}
 
 namespace cbfnav::estimation {
 
@@ -28,11 +33,14 @@ struct DetectorOptions {
   /// which makes it skip markers smaller than that fraction of the image (docs/estimation.md).
   bool use_aruco3 = false;
   double aruco3_min_marker_ratio = 0.0;
-  /// Adaptive-threshold window sizes tried, px (OpenCV's adaptiveThreshWinSize*). OpenCV's
-  /// default 3..23 step 10 thresholds three times; 7 and 17 found the same markers in the
-  /// rendered tests at two thirds of the cost.
-  int threshold_window_min_px = 7;
-  int threshold_window_max_px = 17;
+  /// Adaptive-threshold window sizes tried, px (OpenCV's adaptiveThreshWinSize*). Each window
+  /// is a whole threshold + contour search, most of the detection's cost. OpenCV's default
+  /// 3..23 step 10 searches three times; 9 and 19 px find the markers OpenCV's three find on
+  /// the real photos of tests/data (19 px does) and keep the far markers' accuracy on the
+  /// rendered set (9 px does; 19 alone doubled the p90 error past 2.25 m), at two thirds of the
+  /// cost (docs/estimation.md).
+  int threshold_window_min_px = 9;
+  int threshold_window_max_px = 19;
   int threshold_window_step_px = 10;
   double min_marker_perimeter_rate = 0.03;  ///< smallest marker perimeter / image's larger side
   int subpix_window_px = 5;                 ///< OpenCV's cornerRefinementWinSize (kSubpix only)
@@ -45,6 +53,23 @@ struct DetectorOptions {
   /// the image: ArUco still decodes such a clipped marker but fits its corners to the clipped
   /// contour, pixels off.
   double border_margin_cells = 1.0;
+  /// With several dictionaries, search for candidate squares once and decode each with every
+  /// dictionary (OpenCV's detectMarkers searches again for each; that search is most of the
+  /// cost). Only with kNone, kEdgeFit or kAdaptiveSubpix: OpenCV's own refinements run inside
+  /// its search.
+  bool share_candidates = true;
+
+  /// OpenCV 4.6's defaults (thresholds 3..23 step 10, no refinement, one search per
+  /// dictionary, no quiet-zone rule): stock detectMarkers, for comparisons.
+  static DetectorOptions OpenCvDefaults();
+};
+
+/// A part of the image to search, and what is searched for in it (region-of-interest tracking).
+struct SearchRegion {
+  int x_px = 0, y_px = 0, width_px = 0, height_px = 0;  ///< clipped to the image
+  double min_side_px = 5.0;  ///< the smallest marker side looked for, px
+  /// One adaptive-threshold window for the region, px (odd; 0: the detector's windows).
+  int threshold_window_px = 0;
 };
 
 /// One detected marker: its id, its dictionary and its corners in OpenCV's order (top-left,
@@ -78,10 +103,22 @@ class MarkerDetector {
   /// Markers of `dictionary` in an 8-bit grey image (a CV_8UC3 BGR image is converted).
   /// The image must be non-empty 8-bit with 1 or 3 channels (see CheckImage).
   std::vector<MarkerDetection> Detect(const cv::Mat& image, const std::string& dictionary) const;
+  /// Markers of several dictionaries; with share_candidates one candidate search for all.
+  std::vector<MarkerDetection> Detect(const cv::Mat& image,
+                                      const std::vector<std::string>& dictionaries) const;
+  /// Markers of `dictionary` inside `region` whose quiet zone lies inside it too (a marker cut
+  /// by the region's edge is left out, as one cut by the image's edge), in image pixels.
+  std::vector<MarkerDetection> DetectInRegion(const cv::Mat& image, const std::string& dictionary,
+                                              const SearchRegion& region) const;
 
   const DetectorOptions& options() const { return options_; }
 
  private:
+  std::vector<MarkerDetection> DetectIn(const cv::Mat& grey, const cv::Rect& region,
+                                        const std::vector<std::string>& dictionaries,
+                                        const cv::aruco::DetectorParameters& parameters) const;
+  void Refine(const cv::Mat& grey, double cell_px, std::vector<cv::Point2f>* quad) const;
+
   struct Impl;
   DetectorOptions options_;
   std::unique_ptr<Impl> impl_;
