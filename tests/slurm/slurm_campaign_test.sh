@@ -132,8 +132,11 @@ args=(--runs 40 --no-plots --quiet)
 bash "$src/scripts/slurm/submit_campaign.sh" --config "$campaign" --shards 4 --jobs 1 \
   --out "$tmp/mc" --cbfnav "$cbfnav" -- "${args[@]}" || fail "submit_campaign.sh failed"
 read -r array_id merge_id <"$tmp/mc/logs/job_ids"
+# Exit 1 (some runs failed, all written) is a result to compare like any other.
+single_status=0
 "$cbfnav" montecarlo --config "$campaign" "${args[@]}" --jobs 1 --out "$tmp/single" ||
-  fail "the single-process campaign failed (exit $?)"
+  single_status=$?
+((single_status <= 1)) || fail "the single-process campaign failed (exit $single_status)"
 
 job_state() { scontrol -o show job "$1" | grep -o 'JobState=[A-Z_]*' | sort -u | cut -d= -f2 | tr '\n' ' '; }
 job_done() { [[ "$(job_state "$1")" =~ ^(COMPLETED|FAILED|CANCELLED|TIMEOUT|OUT_OF_MEMORY|NODE_FAIL)\ $ ]]; }

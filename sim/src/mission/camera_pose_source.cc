@@ -33,7 +33,6 @@ std::string CameraSensingParams::Validate() const {
     return "true_camera: its image size must be the estimator's camera's";
   }
   if (std::string why = tracking.Validate(); !why.empty()) return "tracking." + why;
-  if (std::string why = imu.Validate(); !why.empty()) return "imu." + why;
   if (base_layout.frame != "W") return "base_layout.frame must be W, not '" + base_layout.frame + "'";
   if (target_layout.frame != "T") {
     return "target_layout.frame must be T, not '" + target_layout.frame + "'";
@@ -48,15 +47,8 @@ Eigen::Isometry3d BodyPose(const PlantState& state) {
   return T_W_D;
 }
 
-// The IMU the tracker reads has its own noise stream, derived from the render seed.
-ImuParams TrackingImu(const CameraSensingParams& params) {
-  ImuParams imu = params.imu;
-  imu.seed = params.render.seed ^ 0x5bd1e995u;
-  return imu;
-}
-
 CameraPoseSource::CameraPoseSource(const CameraSensingParams& params, const World& world)
-    : params_(params), world_(&world), clock_(params.rate_hz), imu_(TrackingImu(params)) {
+    : params_(params), world_(&world), clock_(params.rate_hz) {
   if (std::string why = params_.Validate(); !why.empty()) {
     throw std::invalid_argument("camera sensing: " + why);
   }
@@ -85,8 +77,7 @@ void CameraPoseSource::Reset() {
   render_time_s_ = estimate_time_s_ = 0.0;
   frames_ = full_frames_ = 0;
   localizer_->Reset();
-  imu_.Reset();
-  last_imu_.reset();
+  q_W_D_last_frame_.reset();
 }
 
 std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,
@@ -108,19 +99,19 @@ std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,
       auto t0 = std::chrono::steady_clock::now();
       const cv::Mat image = renderer_->Render(T_W_D, effects);
       render_time_s_ += SecondsSince(t0);
-      // The body's motion since the last frame from the IMU: R_Dprev_D from the two attitudes,
-      // p_Dprev_D from the mean velocity over the interval.
+      // The body's rotation since the last frame, as the gyroscope integrates it: over one
+      // frame (33 ms) the BMI088's noise and turn-on bias move it by under 0.02 degrees, far
+      // inside the search regions' margin, so the true rotation stands for it. The translation
+      // (at most v_max / rate, 3 mm at 0.1 m/s, about a pixel at 1.5 m) is left to the margin:
+      // the companion computer has no velocity it could trust for it without the markers.
       std::optional<estimation::BodyMotion> motion;
-      const std::optional<core::InertialState> imu = imu_.Poll(t_s, truth);
-      if (imu && last_imu_) {
-        const Eigen::Quaterniond q_W_Dprev = last_imu_->q_i_D.normalized();
+      const Eigen::Quaterniond q_W_D = truth.q_W_D.normalized();
+      if (q_W_D_last_frame_.has_value()) {
         estimation::BodyMotion m;
-        m.q_Dprev_D = q_W_Dprev.conjugate() * imu->q_i_D.normalized();
-        m.p_Dprev_D = q_W_Dprev.conjugate() *
-                      (0.5 * (imu->v_i + last_imu_->v_i) * (imu->stamp_s - last_imu_->stamp_s));
+        m.q_Dprev_D = q_W_D_last_frame_->conjugate() * q_W_D;
         motion = m;
       }
-      if (imu) last_imu_ = imu;
+      q_W_D_last_frame_ = q_W_D;
       t0 = std::chrono::steady_clock::now();
       const estimation::LocalizationFrame frame = localizer_->Localize(image, t_s, motion);
       estimate_time_s_ += SecondsSince(t0);

@@ -13,7 +13,6 @@
 #include "cbfnav/estimation/tracking_localizer.h"
 #include "cbfnav/sim/camera/marker_scene_renderer.h"
 #include "cbfnav/sim/plant/world.h"
-#include "cbfnav/sim/sensors/imu_sensor.h"
 #include "cbfnav/sim/sensors/relative_pose_source.h"
 #include "cbfnav/sim/sensors/sample_clock.h"
 
@@ -35,10 +34,8 @@ struct CameraSensingParams {
   CameraRenderOptions render;
   estimation::LocalizerOptions localizer;
   /// Region-of-interest tracking between frames (full_frame_every = 1: every frame searched
-  /// whole). The motion between frames comes from the flight controller's IMU attitude and
-  /// velocity (`imu`, its own noise), as on the companion computer.
+  /// whole). The rotation between frames is the gyroscope's (see CameraPoseSource::Poll).
   estimation::TrackingOptions tracking;
-  ImuParams imu;
 
   std::string Validate() const;
 };
@@ -79,8 +76,7 @@ class CameraPoseSource final : public RelativePoseSource {
   const World* world_;
   std::unique_ptr<MarkerSceneRenderer> renderer_;
   std::unique_ptr<estimation::TrackingLocalizer> localizer_;
-  ImuSensor imu_;
-  std::optional<core::InertialState> last_imu_;
+  std::optional<Eigen::Quaterniond> q_W_D_last_frame_;
   SampleClock clock_;
   std::array<core::RelativePoseMeasurement, kCapacity> in_flight_;
   int head_ = 0;
