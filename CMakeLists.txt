@@ -50,7 +50,13 @@ add_subdirectory(core)
 add_subdirectory(estimation)
 add_subdirectory(sim)
 add_subdirectory(mavlink)
-add_subdirectory(apps)
+if(CBFNAV_SANITIZE)
+  # The sanitizer build (scripts/sanitize.sh) tests the libraries; the apps are built only where a
+  # fuzz target needs one of their pieces. The Release suite tests the apps.
+  add_subdirectory(apps EXCLUDE_FROM_ALL)
+else()
+  add_subdirectory(apps)
+endif()
 include(CbfnavInstall)
 
 if(CBFNAV_BUILD_TESTS)

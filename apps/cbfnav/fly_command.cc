@@ -28,6 +28,9 @@ void AddFlyCommand(CLI::App* app, FlyCommand* o) {
   fly->add_option("--out", o->out, "Output folder")->capture_default_str();
   fly->add_option("--sensing", o->sensing, "camera (rendered images) or ideal (pose sensor)")
       ->check(CLI::IsMember({"camera", "ideal"}));
+  fly->add_flag("--robust-lock", o->robust_lock,
+                "Fly the ascent's VCBF in its robust form (mission.robust_margin, "
+                "docs/robust_lock.md)");
   fly->add_option("--filter", o->filter, "Safety filter by name (overrides the config)")
       ->check(CLI::IsMember(core::KnownSafetyFilterNames()));
   fly->add_option("--fallback", o->fallback,
@@ -56,6 +59,7 @@ int RunFly(const FlyCommand& o) {
       scenario.sensing = o.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
     }
     if (!o.filter.empty()) scenario.filter = o.filter;
+    if (o.robust_lock) scenario.autopilot.mission.robust_margin.enabled = true;
     if (o.fallback != kFromConfig) scenario.filter_options.fallback_backend = o.fallback;
     if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
     if (o.save_frames && scenario.sensing != sim::Sensing::kCamera) {

@@ -16,6 +16,7 @@ struct FlyCommand {
   std::string out = "out/fly";
   std::string sensing;
   std::string filter;
+  bool robust_lock = false;  ///< mission.robust_margin.enabled on
   std::string fallback = kFromConfig;
   long long seed = -1;
   bool save_frames = false;

@@ -48,6 +48,8 @@ sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
     config.base.sensing = o.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
   }
   if (!o.backend.empty()) config.base.filter_options.backend = o.backend;
+  if (!o.filter.empty()) config.base.filter = o.filter;
+  if (o.robust_lock) config.base.autopilot.mission.robust_margin.enabled = true;
   return config;
 }
 
@@ -55,13 +57,17 @@ sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
 std::vector<std::string> WorkerArguments(const MonteCarloCommand& o,
                                          const sim::CampaignConfig& config, int shard,
                                          int shards) {
-  return {"--config",  o.config,
-          "--runs",    std::to_string(config.spec.runs),
-          "--seed",    std::to_string(config.spec.seed),
-          "--sensing", std::string(sim::ToString(config.base.sensing)),
-          "--backend", config.base.filter_options.backend,
-          "--shard",   std::to_string(shard) + "/" + std::to_string(shards),
-          "--quiet",   "--no-plots"};
+  std::vector<std::string> args = {
+      "--config",  o.config,
+      "--runs",    std::to_string(config.spec.runs),
+      "--seed",    std::to_string(config.spec.seed),
+      "--sensing", std::string(sim::ToString(config.base.sensing)),
+      "--backend", config.base.filter_options.backend,
+      "--filter",  config.base.filter,
+      "--shard",   std::to_string(shard) + "/" + std::to_string(shards),
+      "--quiet",   "--no-plots"};
+  if (config.base.autopilot.mission.robust_margin.enabled) args.push_back("--robust-lock");
+  return args;
 }
 
 int RunCampaignCommand(const MonteCarloCommand& o) {
@@ -163,6 +169,8 @@ int RunMerge(const MonteCarloCommand& o) {
       config->base.sensing =
           identity.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
       config->base.filter_options.backend = identity.backend;
+      config->base.filter = identity.filter;
+      config->base.autopilot.mission.robust_margin.enabled = identity.robust_lock;
     }
     for (const sim::ShardFolder& s : shards) runs.insert(runs.end(), s.runs.begin(), s.runs.end());
   } catch (const std::exception& e) {
@@ -197,6 +205,10 @@ void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* o) {
       ->check(CLI::NonNegativeNumber);
   mc->add_option("--sensing", o->sensing, "camera or ideal (overrides the config)")
       ->check(CLI::IsMember({"camera", "ideal"}));
+  mc->add_option("--filter", o->filter, "Safety filter by name (overrides the config)");
+  mc->add_flag("--robust-lock", o->robust_lock,
+               "Fly the ascent's VCBF in its robust form (mission.robust_margin, "
+               "docs/robust_lock.md)");
   mc->add_option("--backend", o->backend, "QP backend of the CBF filter (overrides the config)")
       ->check(CLI::IsMember(solvers::KnownQpSolverIds()));
   mc->add_flag("!--no-plots", o->plots, "Skip the figures");

@@ -17,6 +17,8 @@ struct MonteCarloCommand {
   long long seed = -1;  ///< -1: the config's
   std::string sensing;
   std::string backend;
+  std::string filter;        ///< empty: the config's
+  bool robust_lock = false;  ///< mission.robust_margin.enabled on
   bool plots = true;
   bool quiet = false;
   int worst_runs = 6;   ///< re-flown for the trajectory figure

@@ -44,6 +44,7 @@ sim::ShardIdentity IdentityOf(const std::string& campaign_file, const sim::Campa
   id.runs = config.spec.runs;
   id.sensing = std::string(sim::ToString(config.base.sensing));
   id.filter = config.base.filter;
+  id.robust_lock = config.base.autopilot.mission.robust_margin.enabled;
   id.backend = config.base.filter_options.backend;
   id.fallback_backend = config.base.filter_options.fallback_backend;
   id.shard = shard;
@@ -60,6 +61,7 @@ std::string ShardManifestJson(const sim::ShardIdentity& id) {
                             {"runs", id.runs},
                             {"sensing", id.sensing},
                             {"filter", id.filter},
+                            {"robust_lock", id.robust_lock},
                             {"backend", id.backend},
                             {"fallback_backend", id.fallback_backend},
                             {"shard", id.shard},
@@ -87,6 +89,7 @@ sim::ShardIdentity ReadShardManifest(const std::string& folder) {
     j.at("runs").get_to(id.runs);
     j.at("sensing").get_to(id.sensing);
     j.at("filter").get_to(id.filter);
+    j.at("robust_lock").get_to(id.robust_lock);
     j.at("backend").get_to(id.backend);
     j.at("fallback_backend").get_to(id.fallback_backend);
     j.at("shard").get_to(id.shard);

@@ -105,6 +105,29 @@ TEST_P(EveryBackend, TwoJobsLandTheRunsOfOne) {
 INSTANTIATE_TEST_SUITE_P(Backends, EveryBackend,
                          ::testing::ValuesIn(cbfnav::solvers::KnownQpSolverIds()));
 
+TEST(RobustLock, ReachesTheWorkerProcessesAndTheManifest) {
+  // GIVEN two 15 s runs (into the ascent, where the robust lock acts), flown with Ipopt (worker
+  // processes) on two jobs and on one with --robust-lock, and with analytic with and without it
+  const fs::path dir = Folder();
+  const fs::path file = CampaignFile(dir, 2, 15.0);
+  const AppRun two = Campaign(file, dir / "two", "--backend ipopt --robust-lock --jobs 2", dir);
+  const AppRun one = Campaign(file, dir / "one", "--backend ipopt --robust-lock --jobs 1", dir);
+  const AppRun robust = Campaign(file, dir / "robust", "--backend analytic --robust-lock", dir);
+  const AppRun cone = Campaign(file, dir / "cone", "--backend analytic", dir);
+  ASSERT_TRUE(Finished(two) && Finished(one) && Finished(robust) && Finished(cone))
+      << two.err << one.err << robust.err << cone.err;
+  EXPECT_NE(two.out.find("2 worker processes"), std::string::npos) << two.out;
+  // THEN the workers flew the robust lock too, it changes the flights, and the manifest says
+  // which it was (merge refuses to mix them)
+  EXPECT_EQ(ReadFile(dir / "two" / "runs.csv"), ReadFile(dir / "one" / "runs.csv"));
+  EXPECT_NE(ReadFile(dir / "cone" / "runs.csv"), ReadFile(dir / "robust" / "runs.csv"));
+  EXPECT_NE(ReadFile(dir / "two" / "shard.json").find("\"robust_lock\": true"),
+            std::string::npos);
+  EXPECT_NE(ReadFile(dir / "cone" / "shard.json").find("\"robust_lock\": false"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
 // Three shards of a six-run campaign, flown once for all the merge tests.
 class MergeTest : public ::testing::Test {
  protected:

@@ -64,6 +64,25 @@ TEST_P(CbfQpFilterWithBackend, AtTheConeEdgeSlowsADroneFlyingAwayAndMakesItClimb
   EXPECT_EQ(r.solver_id, GetParam());
 }
 
+TEST_P(CbfQpFilterWithBackend, TheRobustConditionKeepsAMarginAndBeatsTheTrackingError) {
+  // Same state (h = 0, dh/dp = [0.5, 0, 0.5], |dh/dp| = 1/sqrt(2)), alpha = 5, with a margin of
+  // 0.004 rad and a tracking error bound of 0.01 m/s: the condition
+  //   -0.5 (u_x + u_z) >= -5 (0 - 0.004) + 0.01 / sqrt(2) = 0.02 + 0.0070711
+  // reads u_x + u_z <= -0.0541421, and the projection of [0.1, 0, 0] onto it moves both
+  // components by (0.1 + 0.0541421) / 2 = 0.0770711.
+  const VisualLockingCbf cone = RightAngleCone();
+  FilterRequest request = Request(cone, 5.0, {-1.0, 0.0, 1.0}, {0.1, 0.0, 0.0});
+  request.h_margin = 0.004;
+  request.disturbance_mps = 0.01;
+  const FilterResult r = filter_.Filter(request);
+  ASSERT_EQ(r.status, FilterStatus::kFiltered) << r.message;
+  EXPECT_NEAR(r.bound, 0.02 + 0.01 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(r.u.x(), 0.1 - 0.0770711, kTol);
+  EXPECT_NEAR(r.u.y(), 0.0, kTol);
+  EXPECT_NEAR(r.u.z(), -0.0770711, kTol);
+  EXPECT_NEAR(r.margin, 0.0, kTol);
+}
+
 TEST_P(CbfQpFilterWithBackend, FlyingTowardTheBaseIsLeftAlone) {
   // Same state, u_nom = [-0.1, 0, 0]: u_x + u_z = -0.1 <= 0 already, so u = u_nom.
   const VisualLockingCbf cone = RightAngleCone();
@@ -362,6 +381,13 @@ TEST(SafetyFilter, BadInputGivesTheHoldCommandAndSaysWhy) {
   cases.push_back({r, FilterStatus::kInvalidInput, "u_nom = [inf, 0, 0] is not finite"});
   r = Request(cone, -1.0, {-1.0, 0.0, 1.0}, u_nom);
   cases.push_back({r, FilterStatus::kInvalidInput, "alpha = -1 must be finite and >= 0"});
+  r = Request(cone, 5.0, {-1.0, 0.0, 1.0}, u_nom);
+  r.h_margin = -0.1;
+  cases.push_back({r, FilterStatus::kInvalidInput, "h_margin = -0.1 must be finite and >= 0"});
+  r.h_margin = 0.0;
+  r.disturbance_mps = NAN;
+  cases.push_back(
+      {r, FilterStatus::kInvalidInput, "disturbance_mps = nan must be finite and >= 0"});
   r = Request(cone, 5.0, {-1.0, 0.0, 1.0}, u_nom);
   r.u_lo.y() = 0.2;
   cases.push_back({r, FilterStatus::kInvalidInput, "u_lo[1] = 0.2 > u_hi[1] = 0.1"});

@@ -689,5 +689,63 @@ TEST(NextPhase, FollowsTheHandWrittenTransitionTable) {
   }
 }
 
+TEST(RunningMax, IsTheLargestValueInTheWindowAndNeverBelowTheFloor) {
+  RunningMax m;
+  EXPECT_EQ(m.Max(0.0, 1.0, 0.5), 0.5);  // nothing pushed: the floor
+  m.Push(0.0, 2.0);
+  m.Push(0.5, 1.0);
+  m.Push(0.9, NAN);  // ignored
+  EXPECT_EQ(m.Max(0.9, 1.0, 0.5), 2.0);
+  EXPECT_EQ(m.Max(1.2, 1.0, 0.5), 1.0);  // the 2.0 at t = 0 left the window
+  EXPECT_EQ(m.Max(1.2, 1.0, 1.5), 1.5);  // the floor wins
+  EXPECT_EQ(m.Max(2.0, 1.0, 0.5), 0.5);  // both left
+  for (int k = 0; k < RunningMax::kCapacity; ++k) m.Push(3.0 + k * 1e-3, 0.1);
+  m.Push(10.0, 0.2);  // the oldest overwritten first, the newest kept
+  EXPECT_EQ(m.Max(10.0, 100.0, 0.0), 0.2);
+}
+
+TEST(RobustMission, TheVcbfKeepsTheRunningTiltAndTrackingMarginsOnlyWhenAskedTo) {
+  // GIVEN the same ascent twice, once with the robust margin on
+  MissionParams robust_params;
+  robust_params.robust_margin.enabled = true;
+  robust_params.robust_margin.tilt_floor_rad = 0.02;  // below what the window holds
+  Mission paper(MissionParams{}, MakeSafetyFilter("cbf_qp"));
+  Mission robust(robust_params, MakeSafetyFilter("cbf_qp"));
+  MissionObservation obs;
+  obs.base = Seen({0.3, 0.0, -1.2}, 0.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.0);
+  obs.t_s = 0.0;
+  paper.Step(obs);  // take-off -> ascending
+  robust.Step(obs);
+  // WHEN the camera's axis was 0.06 rad off Dbar's half a second ago and the tracker 0.05 m/s
+  // off its command, and both are smaller now
+  obs.t_s = obs.base->stamp_s = 0.5;
+  obs.tilt_deviation_rad = 0.06;
+  obs.tracking_error_mps = 0.05;
+  robust.Step(obs);
+  paper.Step(obs);
+  obs.t_s = obs.base->stamp_s = 1.0;
+  obs.tilt_deviation_rad = 0.01;
+  obs.tracking_error_mps = 0.0;
+  const MissionCommand r = robust.Step(obs);
+  const MissionCommand c = paper.Step(obs);
+  // THEN the paper's condition is -alpha h, and the robust one keeps the window's largest values:
+  // -alpha (h - 0.06) + |dh/dp| 0.05
+  ASSERT_TRUE(r.filtered && c.filtered);
+  const MissionParams& p = robust.params();
+  const double h = c.filter.h;
+  EXPECT_NEAR(c.filter.bound, -p.alpha_v * h, 1e-12);
+  EXPECT_NEAR(r.filter.h, h, 1e-12);
+  const VisualLockingCbf vcbf(p.vcbf);
+  const double gradient = vcbf.Evaluate(obs.base->pose.p_D_F).dh_dp.norm();
+  EXPECT_NEAR(r.filter.bound, -p.alpha_v * (h - 0.06) + gradient * 0.05, 1e-12);
+  // AND once the window has passed, the floors
+  obs.t_s = obs.base->stamp_s = 2.0;
+  const MissionCommand later = robust.Step(obs);
+  EXPECT_NEAR(later.filter.bound,
+              -p.alpha_v * (later.filter.h - p.robust_margin.tilt_floor_rad) +
+                  gradient * p.robust_margin.tracking_error_floor_mps,
+              1e-12);
+}
+
 }  // namespace
 }  // namespace cbfnav::core

@@ -4,9 +4,12 @@ foreach(name plant_physics_test contact_test wind_test sensors_test sim_config_t
              attitude_loop_test closed_loop_test frame_recorder_test)
   cbfnav_add_test(${name} SOURCES ${name}.cc LIBS cbfnav::sim)
 endforeach()
-# End-to-end missions of the paper's settings (issue 5).
-cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::sim TIMEOUT 600)
-target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# End-to-end missions of the paper's settings (issue 5); whole flights are too slow under the
+# sanitizers (scripts/sanitize.sh), so they are built in Release only.
+if(NOT CBFNAV_SANITIZE)
+  cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::sim TIMEOUT 600)
+  target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 cbfnav_add_test(mission_config_test SOURCES mission_config_test.cc LIBS cbfnav::sim)
 target_compile_definitions(mission_config_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Far targets: reachable ones land, the others return to the base (issue 10).

@@ -91,6 +91,7 @@ TEST(CheckShardsTest, MixedCampaignsAreNamedWithTheirFolders) {
   refused_when([](ShardIdentity* i) { i->backend = "ipopt"; }, {"backends", "ipopt"});
   refused_when([](ShardIdentity* i) { i->fallback_backend = ""; }, {"fallback backends"});
   refused_when([](ShardIdentity* i) { i->filter = "passthrough"; }, {"filters"});
+  refused_when([](ShardIdentity* i) { i->robust_lock = true; }, {"robust locks"});
   // Shards of 2 and of 3 of the same campaign.
   std::vector<ShardFolder> shards = {Shard(0, 2), Shard(1, 3), Shard(2, 3)};
   ExpectRefused(shards, {"shard counts n"});

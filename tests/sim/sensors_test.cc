@@ -166,7 +166,9 @@ TEST(ImuSensor, DrawsTheTurnOnBiasPerRunFromItsSeed) {
     p.seed = seed;
     const ImuSensor imu(p);
     biases.push_back(imu.accel_bias_D().x());
-    if (seed == 1) EXPECT_EQ(ImuSensor(p).accel_bias_D(), imu.accel_bias_D());  // reproducible
+    if (seed == 1) {
+      EXPECT_EQ(ImuSensor(p).accel_bias_D(), imu.accel_bias_D());  // reproducible
+    }
   }
   double sum2 = 0.0;
   for (double b : biases) sum2 += b * b;

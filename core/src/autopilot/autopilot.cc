@@ -80,6 +80,14 @@ void Autopilot::PositionStep(double t_s) {
   obs.target = SeenFrom(navigator_.Frame(RobotFrame::kTarget), R_Dbar_D);
   obs.v_D = R_Dbar_N * imu_N.v_i;
   obs.climb_m = navigator_.DeadReckonedClimb_m();
+  // What the robust margins need: how far the camera's axis is from Dbar's (the cone is about
+  // the axis, so only the z axes' angle counts), and the tracker's error against the last
+  // command, in the frame that command was flown in.
+  obs.tilt_deviation_rad = std::acos(std::clamp(R_Dbar_D(2, 2), -1.0, 1.0));
+  if (started_) {
+    obs.tracking_error_mps =
+        (navigator_.StateIn(output_.frame).v_i - output_.v_des_i).norm();
+  }
   mission_command_ = mission_.Step(obs);
 
   const RobotFrame frame = FrameOf(mission_command_.frame);

@@ -25,6 +25,13 @@ std::string ValidateRequest(const FilterRequest& request) {
   if (!(std::isfinite(request.alpha) && request.alpha >= 0.0)) {
     return "alpha = " + FormatNumber(request.alpha) + " must be finite and >= 0";
   }
+  if (!(std::isfinite(request.h_margin) && request.h_margin >= 0.0)) {
+    return "h_margin = " + FormatNumber(request.h_margin) + " must be finite and >= 0";
+  }
+  if (!(std::isfinite(request.disturbance_mps) && request.disturbance_mps >= 0.0)) {
+    return "disturbance_mps = " + FormatNumber(request.disturbance_mps) +
+           " must be finite and >= 0";
+  }
   if (!request.p.allFinite()) return "p = " + FormatVector(request.p) + " is not finite";
   if (!request.u_nom.allFinite()) return "u_nom = " + FormatVector(request.u_nom) + " is not finite";
   if (!request.u_lo.allFinite() || !request.u_hi.allFinite()) {
@@ -154,7 +161,9 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
                         " at p = " + FormatVector(request.p));
       }
       result->h = eval.h;
-      const double bound = -request.alpha * eval.h;
+      // The robust form of the condition (FilterRequest::h_margin, disturbance_mps).
+      const double bound = -request.alpha * (eval.h - request.h_margin) +
+                           eval.dh_dp.norm() * request.disturbance_mps;
       result->rows.push_back({request.barrier->kinematics_sign() * eval.dh_dp, bound, bound, 0.0});
     }
     for (const CbfRow& extra : request.extra_rows) {

@@ -49,6 +49,8 @@ void Mission::Reset() {
   target_streak_stamp_s_ = -1.0;
   farthest_m_.reset();
   lost_at_ceiling_since_s_.reset();
+  tilt_deviation_rad_.Reset();
+  tracking_error_mps_.Reset();
   descent_seen_ = false;
   still_since_s_.reset();
   contact_since_s_.reset();
@@ -102,6 +104,7 @@ void Mission::Enter(const PhaseTransition& next, const MissionObservation& obs) 
 const MissionCommand& Mission::Step(const MissionObservation& obs) {
   try {
     altitude_m_ = FlownAltitude(obs);
+    TrackMargins(obs);
     const MissionGuardValues guards = EvaluateGuards(obs);
     const PhaseTransition next = NextPhase(phase_, site_, guards);
     command_.switched = next.phase != phase_ || next.site != site_;
@@ -120,9 +123,15 @@ const MissionCommand& Mission::Step(const MissionObservation& obs) {
   return command_;
 }
 
+void Mission::TrackMargins(const MissionObservation& obs) {
+  tilt_deviation_rad_.Push(obs.t_s, obs.tilt_deviation_rad);
+  tracking_error_mps_.Push(obs.t_s, obs.tracking_error_mps);
+}
+
 void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
                              const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
-                             const Eigen::Vector3d& barrier_argument, double alpha) {
+                             const Eigen::Vector3d& barrier_argument, double alpha,
+                             double h_margin, double disturbance_mps) {
   command_.u_nom = u_nom;
   command_.pose_loss = LossResponse(pose, t_s);
   command_.filtered = command_.pose_loss == PoseLossResponse::kNone ||
@@ -143,6 +152,8 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
   FilterRequest request;
   request.barrier = &barrier;
   request.alpha = alpha;
+  request.h_margin = h_margin;
+  request.disturbance_mps = disturbance_mps;
   request.p = barrier_argument;
   request.u_nom = u_nom;
   request.u_lo = -params_.v_max_mps;
@@ -174,7 +185,19 @@ void Mission::Command(const MissionObservation& obs) {
           phase_ == MissionPhase::kTakeOff
               ? Eigen::Vector3d(K.x() * p_D_W.x(), K.y() * p_D_W.y(), -params_.v_max_mps.z())
               : params_.u_D_apriori;
-      CommandInFrame(obs.base, obs.t_s, u_nom, vcbf_, p_D_W, params_.alpha_v);
+      // Only while ascending: in take-off the base's array fills the view, the VCBF is far
+      // below zero, and the margin would only make its condition infeasible for longer.
+      const RobustMarginParams& robust = params_.robust_margin;
+      const bool robust_here = robust.enabled && phase_ == MissionPhase::kAscending;
+      const double tilt_margin_rad =
+          robust_here ? tilt_deviation_rad_.Max(obs.t_s, robust.window_s, robust.tilt_floor_rad)
+                      : 0.0;
+      const double disturbance_mps =
+          robust_here ? tracking_error_mps_.Max(obs.t_s, robust.window_s,
+                                                robust.tracking_error_floor_mps)
+                      : 0.0;
+      CommandInFrame(obs.base, obs.t_s, u_nom, vcbf_, p_D_W, params_.alpha_v, tilt_margin_rad,
+                     disturbance_mps);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
       if (phase_ == MissionPhase::kTakeOff && !command_.filtered) {
         command_.u = Eigen::Vector3d(0.0, 0.0, -MaxClimbSpeed(altitude_m_));
@@ -194,7 +217,12 @@ void Mission::Command(const MissionObservation& obs) {
       // attractive form toward the goal above the site (docs/deviations.md).
       const Eigen::Vector3d goal_F(0.0, 0.0, -dcbf_.params().K3);
       const Eigen::Vector3d u_nom = K.cwiseProduct(goal_F - p_F_D);
-      CommandInFrame(site, obs.t_s, u_nom, dcbf_, p_F_D, params_.alpha_d);
+      const RobustMarginParams& robust = params_.robust_margin;
+      const double disturbance_mps =
+          robust.enabled && robust.descending
+              ? tracking_error_mps_.Max(obs.t_s, robust.window_s, robust.tracking_error_floor_mps)
+              : 0.0;
+      CommandInFrame(site, obs.t_s, u_nom, dcbf_, p_F_D, params_.alpha_d, 0.0, disturbance_mps);
       if (command_.filtered) command_.h_d = command_.filter.h;
       break;
     }

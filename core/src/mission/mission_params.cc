@@ -6,6 +6,7 @@ namespace cbfnav::core {
 
 std::string MissionParams::Validate() const {
   if (std::string why = vcbf.Validate(); !why.empty()) return "vcbf." + why;
+  if (std::string why = robust_margin.Validate(); !why.empty()) return "robust_margin." + why;
   return ParamCheck()
       .Finite("u_D_apriori", u_D_apriori)
       .Require(u_D_apriori.head<2>().norm() > 0.0, "u_D_apriori with a horizontal component")

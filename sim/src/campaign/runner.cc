@@ -9,6 +9,7 @@
 
 #include "cbfnav/sim/campaign/judge.h"
 #include "cbfnav/sim/campaign/sampling.h"
+#include "cbfnav/sim/mission/mission_reach.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
 
 namespace cbfnav::sim {
@@ -39,6 +40,8 @@ RunOutcome FlyRun(const MissionScenario& base, const CampaignSpec& spec, int run
     const MissionScenario scenario = SampleScenario(base, spec, run_index, &inputs);
     MissionSimulation simulation(scenario);
     MissionResult result = simulation.Run();
+    // The judge accepts a return to the base only for a target out of reach.
+    result.target_reachable = TargetWithinReach(scenario);
     RunOutcome outcome =
         JudgeRun(run_index, inputs, result, spec, AltitudeCapOverBase(scenario));
     if (result_out) *result_out = std::move(result);

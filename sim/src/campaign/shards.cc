@@ -80,6 +80,9 @@ std::string CheckShards(const std::vector<ShardFolder>& shards) {
             &problems);
   CheckSame(shards, "sensing", [](const ShardIdentity& i) { return i.sensing; }, &problems);
   CheckSame(shards, "filters", [](const ShardIdentity& i) { return i.filter; }, &problems);
+  CheckSame(shards, "robust locks (mission.robust_margin.enabled)",
+            [](const ShardIdentity& i) { return std::string(i.robust_lock ? "on" : "off"); },
+            &problems);
   CheckSame(shards, "backends", [](const ShardIdentity& i) { return i.backend; }, &problems);
   CheckSame(shards, "fallback backends",
             [](const ShardIdentity& i) { return i.fallback_backend; }, &problems);

@@ -57,6 +57,13 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("climb_after_s", &p->climb_after_s);
   f.Number("failsafe_after_s", &p->failsafe_after_s);
   f.Number("landing_loss_abort_s", &p->landing_loss_abort_s);
+  YamlFields robust = f.Map("robust_margin");
+  robust.Bool("enabled", &p->robust_margin.enabled);
+  robust.Number("window_s", &p->robust_margin.window_s);
+  robust.Degrees("tilt_floor_deg", &p->robust_margin.tilt_floor_rad, 0.0, 28.0);
+  robust.Number("tracking_error_floor_mps", &p->robust_margin.tracking_error_floor_mps);
+  robust.Bool("descending", &p->robust_margin.descending);
+  robust.RejectUnknownKeys();
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }

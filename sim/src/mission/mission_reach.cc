@@ -9,6 +9,11 @@ core::ReachParams ReachParamsOf(const MissionScenario& s) {
   core::ReachParams p;
   const core::MissionParams& mission = s.autopilot.mission;
   p.vcbf = mission.vcbf;
+  if (mission.robust_margin.enabled) {
+    // The robust lock keeps the base at least the tilt floor inside the cone while ascending.
+    p.vcbf.theta_f_rad =
+        std::max(1e-3, p.vcbf.theta_f_rad - 2.0 * mission.robust_margin.tilt_floor_rad);
+  }
   p.takeoff_altitude_m = mission.takeoff_altitude_m;
   p.max_altitude_m = mission.max_altitude_m;
   p.detection_range_m = s.sim.pose_sensor.max_range_m;

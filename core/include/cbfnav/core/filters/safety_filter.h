@@ -63,6 +63,12 @@ struct FilterRequest {
   Eigen::Vector3d u_hi = Eigen::Vector3d::Constant(0.1);   ///< upper velocity bounds
   /// More CBF conditions in the velocity's frame, after the barrier's (kMaxFilterRows in all).
   FilterRows<CbfRow> extra_rows;
+  /// Robustness of the barrier's row (docs/robust_lock.md): the condition becomes
+  ///   s dh/dp . u >= -alpha (h - h_margin) + ||dh/dp|| disturbance_mps,
+  /// which keeps h >= h_margin for p' = s u + d with any |d| <= disturbance_mps. Both 0 (the
+  /// paper's condition) unless the mission's robust_margin is on.
+  double h_margin = 0.0;         ///< in the barrier's units (rad for the VCBF, m for the DCBF)
+  double disturbance_mps = 0.0;  ///< bound on the velocity tracking error |p' - s u|, m/s
 };
 
 enum class FilterStatus {

@@ -37,6 +37,12 @@ struct MissionObservation {
   /// How far the drone has climbed since its first IMU sample, by the IMU's dead reckoning, m:
   /// the altitude the ceiling uses before the base is first seen.
   double climb_m = 0.0;
+  /// The angle between the body's z axis and that of the frame the poses are seen from (the
+  /// autopilot's smoothed body frame), rad: how far the camera's axis is from where the mission
+  /// believes it is.
+  double tilt_deviation_rad = 0.0;
+  /// |v - u*| at this step, the velocity tracker's error against the last command, m/s.
+  double tracking_error_mps = 0.0;
 };
 
 /// The frame a mission velocity is expressed in.
@@ -127,7 +133,10 @@ class Mission {
   void Command(const MissionObservation& observation);
   void CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
                       const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
-                      const Eigen::Vector3d& barrier_argument, double alpha);
+                      const Eigen::Vector3d& barrier_argument, double alpha,
+                      double h_margin, double disturbance_mps);
+  /// The robust margins' running estimates (RobustMarginParams), updated every step.
+  void TrackMargins(const MissionObservation& observation);
   void CommandTouchdown(const MissionObservation& observation);
   void CommandFailsafe(const MissionObservation& observation);
   void DetectContact(const MissionObservation& observation);
@@ -146,6 +155,8 @@ class Mission {
   MissionPhase phase_ = MissionPhase::kTakeOff;
   LandingSite site_ = LandingSite::kTarget;
   MissionCommand command_;
+  RunningMax tilt_deviation_rad_;
+  RunningMax tracking_error_mps_;
   std::vector<PhaseSwitch> switches_;
   int switches_dropped_ = 0;
   double altitude_m_ = 0.0;  // this step's FlownAltitude

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
+#include "cbfnav/core/mission/robust_margin.h"
 
 namespace cbfnav::core {
 
@@ -29,6 +30,8 @@ struct MissionParams {
   Eigen::Vector3d u_D_apriori{1.0, 0.0, 0.0};  ///< a-priori velocity toward the target, body, m/s
   VisualLockingCbfParams vcbf;                 ///< p_D^C and theta_f (paper: 50 deg)
   double alpha_v = 5.0;                        ///< VCBF class-K gain, 1/s (paper: 5)
+  /// The robust form of the barriers' conditions (off: the paper's).
+  RobustMarginParams robust_margin;
   /// The switch to approaching waits for this many target frames in a row (the paper switches
   /// at the first detection: a detection at the edge of the view, then a loss, committed it).
   int switch_min_frames = 5;

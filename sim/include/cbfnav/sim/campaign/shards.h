@@ -17,6 +17,7 @@ struct ShardIdentity {
   std::uint64_t seed = 0;
   int runs = 0;
   std::string sensing, filter, backend, fallback_backend;
+  bool robust_lock = false;  ///< mission.robust_margin.enabled
   int shard = 0, shards = 1;  ///< shard i of n: the runs whose index % n == i
 };
 
