@@ -6,8 +6,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/sanitizer_env.sh
 seconds=${CBFNAV_FUZZ_SECONDS:-30}
-failed=0
-for target_path in tests/fuzz/corpus/*/; do
+# One target: 0 when it found nothing; its report (or its failure) on stdout.
+fuzz_one() {
+  local target_path=$1 target work inputs
   target=$(basename "$target_path")
   work="$CBFNAV_SANITIZE_BUILD/fuzzing/$target"
   rm -rf "$work" && mkdir -p "$work/corpus" "$work/crashes"
@@ -23,10 +24,26 @@ for target_path in tests/fuzz/corpus/*/; do
          "$(grep -E 'stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' \
               "$work/log.txt" | sed 's/stat:://' | tr -s ' \n' ' ')"
   else
-    failed=1
     tail -n 60 "$work/log.txt"
     echo "fuzz: $target FAILED; input: $(ls "$work"/crashes/* 2>/dev/null || echo 'see the log')" >&2
     echo "fuzz: keep it as tests/fuzz/regressions/$target/<what_it_does> once fixed" >&2
+    return 1
   fi
+}
+
+# Two targets at a time, one per core; each prints when it is done.
+failed=0
+running=0
+for target_path in tests/fuzz/corpus/*/; do
+  if ((running == 2)); then
+    wait -n || failed=1
+    running=$((running - 1))
+  fi
+  fuzz_one "$target_path" &
+  running=$((running + 1))
+done
+while ((running > 0)); do
+  wait -n || failed=1
+  running=$((running - 1))
 done
 exit "$failed"
