@@ -9,6 +9,9 @@ cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::
 target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cbfnav_add_test(mission_config_test SOURCES mission_config_test.cc LIBS cbfnav::sim)
 target_compile_definitions(mission_config_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The navigator on simulated flights: NEES on the paper's settings, drift without fixes (issue 12).
+cbfnav_add_test(navigation_flight_test SOURCES navigation_flight_test.cc LIBS cbfnav::sim)
+target_compile_definitions(navigation_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Far targets: reachable ones land, the others return to the base (issue 10).
 cbfnav_add_test(far_target_test SOURCES far_target_test.cc LIBS cbfnav::sim TIMEOUT 600)
 target_compile_definitions(far_target_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
