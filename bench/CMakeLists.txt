@@ -11,6 +11,8 @@ cbfnav_add_benchmark(closed_loop_benchmark SOURCES closed_loop_benchmark.cc LIBS
 cbfnav_add_benchmark(mission_benchmark SOURCES mission_benchmark.cc LIBS cbfnav::sim
                      SMOKE_ARGS "--benchmark_filter=BM_Mission/0/0")
 target_compile_definitions(mission_benchmark PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The navigator's IMU propagation and marker update, and the simulated IMU (issue 12).
+cbfnav_add_benchmark(navigation_benchmark SOURCES navigation_benchmark.cc LIBS cbfnav::sim)
 # Detectors side by side on the same rendered frames (issue 15): cbfnav full frame and
 # tracking, OpenCV's stock detectMarkers, AprilTag 3 (Debian's libapriltag-dev).
 find_path(APRILTAG_INCLUDE_DIR apriltag/apriltag.h)

@@ -200,7 +200,10 @@ std::optional<StampedFramePose> RelativeNavigator::Frame(RobotFrame frame) const
   const double var_tilt = params_.attitude_sigma_rad * params_.attitude_sigma_rad;
   out.pose.covariance.bottomRightCorner<3, 3>().diagonal() << var_tilt, var_tilt,
       filter_.heading_variance(f);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(P_y, Eigen::EigenvaluesOnly);
+  // The closed-form 3 x 3 eigenvalues: a third of the iterative solver's time, and the mission
+  // reads this every position step for both frames.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(P_y, Eigen::EigenvaluesOnly);
   out.position_sigma_m = std::sqrt(std::max(eigen.eigenvalues().maxCoeff(), 0.0));
   return out;
 }
