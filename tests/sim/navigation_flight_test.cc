@@ -277,8 +277,25 @@ TEST(NavigationFlight, VelocityIsConsistentWithTheTiltWanderInTheFiltersNoise) {
   EXPECT_LT(stats.nees_velocity, hi);
 }
 
+// Without the IMU's errors (the flight controller's attitude then exact) the filter's own
+// assumptions hold, and it must not be overconfident.
+void WithoutImuErrors(MissionScenario* s) {
+  s->sim.imu.accel = {};
+  s->sim.imu.gyro = {};
+  s->sim.imu.attitude.magnetometer_noise_rad = 0.0;
+  s->sim.imu.attitude.heading_random_walk = 0.0;
+}
+
+TEST(NavigationFlight, WithAPerfectImuTheFilterIsNotOverconfident) {
+  const NeesStats stats = FlightNees(11, 14, WithoutImuErrors);
+  ASSERT_GT(stats.samples, 50);
+  // 2.20 measured: conservative (the measurement noise floors and the tilt allowance)
+  EXPECT_LT(stats.nees, NeesInterval(6.0, stats.samples).second);
+}
+
+// A tool, not a check: prints the NEES with the IMU's errors removed in turn, the table in
+// docs/navigation.md ("Measured"). Run with --gtest_also_run_disabled_tests.
 TEST(NavigationFlight, DISABLED_NeesDiagnosis) {
-  // Prints the NEES with the IMU's errors removed in turn (docs/navigation.md, "Measured").
   std::printf("as configured:\n");
   FlightNees(11, 14);
   std::printf("accelerometer without bias, scale and misalignment (no tilt error from them):\n");
@@ -287,12 +304,7 @@ TEST(NavigationFlight, DISABLED_NeesDiagnosis) {
     s->sim.imu.accel.scale_error_sigma = s->sim.imu.accel.misalignment_sigma_rad = 0.0;
   });
   std::printf("perfect IMU (no errors at all):\n");
-  FlightNees(11, 14, [](MissionScenario* s) {
-    s->sim.imu.accel = {};
-    s->sim.imu.gyro = {};
-    s->sim.imu.attitude.magnetometer_noise_rad = 0.0;
-    s->sim.imu.attitude.heading_random_walk = 0.0;
-  });
+  FlightNees(11, 14, WithoutImuErrors);
   std::printf("no wind:\n");
   FlightNees(11, 14, [](MissionScenario* s) {
     s->sim.wind.mean_speed_mps = 0.0;
