@@ -99,7 +99,7 @@ TEST(JudgeRunTest, TheCapCountsFromTheHigherRobotsTop) {
   EXPECT_DOUBLE_EQ(AltitudeCapOverBase(s), 2.5);
 }
 
-TEST(JudgeRunTest, AnUnreachableTargetSucceedsOnlyByReturningToTheBase) {
+TEST(JudgeRunTest, AnUnreachableTargetSucceedsByReturningToTheBaseOrByLandingOnIt) {
   MissionResult r = Landed();
   r.target_reachable = false;
   r.outcome = "returned_to_base";
@@ -110,10 +110,12 @@ TEST(JudgeRunTest, AnUnreachableTargetSucceedsOnlyByReturningToTheBase) {
   EXPECT_EQ(Cause(r), "vcbf_violation");
   r = Landed();
   r.target_reachable = false;  // the target was said unreachable, yet the drone landed on it
-  EXPECT_EQ(Cause(r), "not_returned_to_base");
+  EXPECT_EQ(Cause(r), "");
+  r.landing_error_m = 0.03;  // ... but not well enough
+  EXPECT_EQ(Cause(r), "landing_error");
   r.outcome = "landed_off_target";
   r.landed = false;
-  EXPECT_EQ(Cause(r), "not_returned_to_base");
+  EXPECT_EQ(Cause(r), "landed_off_target");
   r.outcome = "crashed";
   EXPECT_EQ(Cause(r), "crashed");
   r.outcome = "timeout";

@@ -40,12 +40,9 @@ RunOutcome Record(int run_index, const SampledInputs& inputs, const MissionResul
 
 // How a run ended, judged by whether its target could be reached (empty: as it should).
 std::string EndCause(const MissionResult& result, bool unreachable) {
-  if (unreachable) {
-    if (result.outcome == "returned_to_base") return "";
-    const bool landed = result.outcome.empty() || result.outcome == "landed" ||
-                        result.outcome == "landed_off_target";
-    return landed ? "not_returned_to_base" : result.outcome;
-  }
+  // A target the reach model calls out of reach may still be found (the model is conservative:
+  // docs/mission.md): landing on it succeeds as well as the return does.
+  if (unreachable && result.outcome == "returned_to_base") return "";
   if (result.landed && result.outcome == "landed") return "";
   return result.outcome.empty() ? "not_landed" : result.outcome;
 }
@@ -77,7 +74,8 @@ RunOutcome JudgeRun(int run_index, const SampledInputs& inputs, const MissionRes
     r.cause = "vcbf_violation";
   } else if (min_h("h_d_landing") < -spec.barrier_margin) {
     r.cause = "dcbf_violation";
-  } else if (!unreachable && result.landing_error_m > spec.landing_tolerance_m) {
+  } else if (result.outcome != "returned_to_base" &&
+             result.landing_error_m > spec.landing_tolerance_m) {
     r.cause = "landing_error";
   }
   r.success = r.cause.empty();

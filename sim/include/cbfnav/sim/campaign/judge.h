@@ -14,8 +14,9 @@ double AltitudeCapOverBase(const MissionScenario& flown);
 /// (docs/montecarlo.md, "When a run fails"):
 ///  1. altitude_cap_exceeded: result.max_altitude_m above altitude_cap_m + altitude_tolerance_m;
 ///  2. timeout;
-///  3. with target_reachable == false, any end but "returned_to_base" (the outcome, or
-///     not_returned_to_base for a landing); otherwise any end but "landed" (the outcome);
+///  3. any end but "landed" (the outcome), or, with target_reachable == false, but "landed" or
+///     "returned_to_base" (the reach model is conservative: a target it calls out of reach may
+///     still be found);
 ///  4. vcbf_violation: the true h_v while ascending below -barrier_margin;
 ///  5. dcbf_violation: the true h_d while landing below -barrier_margin;
 ///  6. landing_error: a landing farther than landing_tolerance_m from T's origin.
