@@ -15,6 +15,7 @@ target_compile_definitions(cbfnav_offboard PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_
 
 add_executable(cbfnav
   main.cc
+  barrier_options.cc
   campaign_output.cc
   campaign_workers.cc
   data_dir.cc

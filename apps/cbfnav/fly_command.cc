@@ -30,6 +30,7 @@ void AddFlyCommand(CLI::App* app, FlyCommand* o) {
       ->check(CLI::IsMember({"camera", "ideal"}));
   fly->add_option("--filter", o->filter, "Safety filter by name (overrides the config)")
       ->check(CLI::IsMember(core::KnownSafetyFilterNames()));
+  AddBarrierOptions(fly, &o->barriers);
   fly->add_option("--fallback", o->fallback,
                   "Backend asked when the backend fails (empty: none; default: the config's)");
   fly->add_option("--seed", o->seed, "Seed of every random source (overrides the config)")
@@ -56,6 +57,7 @@ int RunFly(const FlyCommand& o) {
       scenario.sensing = o.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
     }
     if (!o.filter.empty()) scenario.filter = o.filter;
+    SetBarriers(o.barriers, &scenario.autopilot.mission);
     if (o.fallback != kFromConfig) scenario.filter_options.fallback_backend = o.fallback;
     if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
     if (o.save_frames && scenario.sensing != sim::Sensing::kCamera) {

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "barrier_options.h"
+
 namespace cbfnav::app {
 
 /// Adds `cbfnav fly` to the app; the returned callback runs it and returns the exit code.
@@ -16,6 +18,7 @@ struct FlyCommand {
   std::string out = "out/fly";
   std::string sensing;
   std::string filter;
+  BarrierOptions barriers;
   std::string fallback = kFromConfig;
   long long seed = -1;
   bool save_frames = false;

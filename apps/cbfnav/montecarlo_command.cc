@@ -38,6 +38,10 @@ std::pair<int, int> ParsePart(const std::string& option, const std::string& text
   return {part, parts};
 }
 
+BarrierOptions BarriersOf(const sim::ShardIdentity& identity) {
+  return {identity.ascending_barrier, identity.descending_barrier};
+}
+
 // The campaign file with the command line's overrides.
 sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
   if (o.config.empty()) throw std::invalid_argument("--config: a campaign file is required");
@@ -48,6 +52,7 @@ sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
     config.base.sensing = o.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
   }
   if (!o.backend.empty()) config.base.filter_options.backend = o.backend;
+  SetBarriers(o.barriers, &config.base.autopilot.mission);
   return config;
 }
 
@@ -55,13 +60,23 @@ sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
 std::vector<std::string> WorkerArguments(const MonteCarloCommand& o,
                                          const sim::CampaignConfig& config, int shard,
                                          int shards) {
-  return {"--config",  o.config,
-          "--runs",    std::to_string(config.spec.runs),
-          "--seed",    std::to_string(config.spec.seed),
-          "--sensing", std::string(sim::ToString(config.base.sensing)),
-          "--backend", config.base.filter_options.backend,
-          "--shard",   std::to_string(shard) + "/" + std::to_string(shards),
-          "--quiet",   "--no-plots"};
+  const core::MissionParams& mission = config.base.autopilot.mission;
+  std::vector<std::string> arguments = {
+      "--config",  o.config,
+      "--runs",    std::to_string(config.spec.runs),
+      "--seed",    std::to_string(config.spec.seed),
+      "--sensing", std::string(sim::ToString(config.base.sensing)),
+      "--backend", config.base.filter_options.backend,
+      "--shard",   std::to_string(shard) + "/" + std::to_string(shards),
+      "--quiet",   "--no-plots"};
+  // Only what the command line changed: the file's parameters stay with the file's barrier.
+  if (!o.barriers.ascending.empty()) {
+    arguments.insert(arguments.end(), {"--ascending-barrier", mission.ascending_barrier});
+  }
+  if (!o.barriers.descending.empty()) {
+    arguments.insert(arguments.end(), {"--descending-barrier", mission.descending_barrier});
+  }
+  return arguments;
 }
 
 int RunCampaignCommand(const MonteCarloCommand& o) {
@@ -163,6 +178,7 @@ int RunMerge(const MonteCarloCommand& o) {
       config->base.sensing =
           identity.sensing == "camera" ? sim::Sensing::kCamera : sim::Sensing::kIdeal;
       config->base.filter_options.backend = identity.backend;
+      SetBarriers(BarriersOf(identity), &config->base.autopilot.mission);
     }
     for (const sim::ShardFolder& s : shards) runs.insert(runs.end(), s.runs.begin(), s.runs.end());
   } catch (const std::exception& e) {
@@ -199,6 +215,7 @@ void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* o) {
       ->check(CLI::IsMember({"camera", "ideal"}));
   mc->add_option("--backend", o->backend, "QP backend of the CBF filter (overrides the config)")
       ->check(CLI::IsMember(solvers::KnownQpSolverIds()));
+  AddBarrierOptions(mc, &o->barriers);
   mc->add_flag("!--no-plots", o->plots, "Skip the figures");
   mc->add_flag("--quiet", o->quiet, "No progress line or summary");
   mc->add_option("--worst-runs", o->worst_runs,

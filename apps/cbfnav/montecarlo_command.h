@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "barrier_options.h"
+
 namespace cbfnav::app {
 
 /// `cbfnav montecarlo` and its `merge` step (docs/montecarlo.md).
@@ -17,6 +19,7 @@ struct MonteCarloCommand {
   long long seed = -1;  ///< -1: the config's
   std::string sensing;
   std::string backend;
+  BarrierOptions barriers;
   bool plots = true;
   bool quiet = false;
   int worst_runs = 6;   ///< re-flown for the trajectory figure

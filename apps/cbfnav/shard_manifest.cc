@@ -46,6 +46,8 @@ sim::ShardIdentity IdentityOf(const std::string& campaign_file, const sim::Campa
   id.filter = config.base.filter;
   id.backend = config.base.filter_options.backend;
   id.fallback_backend = config.base.filter_options.fallback_backend;
+  id.ascending_barrier = config.base.autopilot.mission.ascending_barrier;
+  id.descending_barrier = config.base.autopilot.mission.descending_barrier;
   id.shard = shard;
   id.shards = shards;
   return id;
@@ -62,6 +64,8 @@ std::string ShardManifestJson(const sim::ShardIdentity& id) {
                             {"filter", id.filter},
                             {"backend", id.backend},
                             {"fallback_backend", id.fallback_backend},
+                            {"ascending_barrier", id.ascending_barrier},
+                            {"descending_barrier", id.descending_barrier},
                             {"shard", id.shard},
                             {"shards", id.shards}};
   return j.dump(2) + "\n";
@@ -89,6 +93,9 @@ sim::ShardIdentity ReadShardManifest(const std::string& folder) {
     j.at("filter").get_to(id.filter);
     j.at("backend").get_to(id.backend);
     j.at("fallback_backend").get_to(id.fallback_backend);
+    // Manifests written before barriers were named flew the paper's.
+    id.ascending_barrier = j.value("ascending_barrier", std::string("visual_locking"));
+    id.descending_barrier = j.value("descending_barrier", std::string("descending"));
     j.at("shard").get_to(id.shard);
     j.at("shards").get_to(id.shards);
   } catch (const std::exception& e) {

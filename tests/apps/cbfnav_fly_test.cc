@@ -105,6 +105,22 @@ TEST(CbfnavFly, AMissionThatDoesNotLandExitsOne) {
   EXPECT_THAT(run.out, HasSubstr("outcome: timeout"));
 }
 
+TEST(CbfnavFly, TheCommandLineNamesTheBarriers) {
+  const fs::path dir = TestDir();
+  // The DCBF in both roles: a plane 1.75 m below the base's origin seen from the drone.
+  const FlyRun run = Fly("--config " + ShortSetting1(dir, 1.0).string() +
+                         " --sensing ideal --no-plots --quiet --ascending-barrier descending"
+                         " --out " + (dir / "out").string());
+  EXPECT_EQ(run.exit_code, 1) << run.err;  // 1 s: a timeout
+  const std::string summary = ReadFile(dir / "out" / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"ascending\": \"descending\""));
+  EXPECT_THAT(summary, HasSubstr("\"descending\": \"descending\""));
+  const FlyRun unknown = Fly("--config " + kSetting1 + " --descending-barrier cone --quiet");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("--descending-barrier"));
+  EXPECT_THAT(unknown.err, HasSubstr("visual_locking"));
+}
+
 TEST(CbfnavFly, AVideoThatCannotBeWrittenIsAnErrorNotAWroteLine) {
   const fs::path dir = TestDir();
   fs::create_directories(dir / "out" / "camera.avi");  // a folder where the video should go

@@ -237,5 +237,37 @@ TEST(BarrierRegistry, MakesBarriersByNameAndRejectsBadInput) {
               HasSubstr("'p_D_C' has 1 values, expected 3"));
 }
 
+TEST(BarrierRegistry, RegistersAProgramsOwnBarrierOnceByItsName) {
+  // GIVEN a barrier the table does not hold: the plane z >= 1 below the argument's origin
+  class Plane final : public BarrierFunction {
+   public:
+    explicit Plane(double depth_m) : depth_m_(depth_m) {}
+    std::string_view name() const override { return "plane"; }
+    BarrierEvaluation Evaluate(const Eigen::Vector3d& p) const override {
+      return {p.z() - depth_m_, Eigen::Vector3d::UnitZ()};
+    }
+
+   private:
+    double depth_m_;
+  };
+  // WHEN it is registered with a factory that reads its parameter
+  RegisterBarrier("plane", [](ParameterReader& reader) {
+    double depth_m = 1.0;
+    reader.Scalar("depth_m", &depth_m, 0.0, 10.0);
+    reader.RejectUnknownKeys();
+    return std::make_unique<Plane>(depth_m);
+  });
+  // THEN it is known after the table's, made by name with its parameters, and checked like them
+  EXPECT_THAT(KnownBarrierNames(), ::testing::ElementsAre("visual_locking", "descending", "plane"));
+  EXPECT_EQ(MakeBarrier("plane", {{"depth_m", {2.0}}})->Evaluate({0.0, 0.0, 3.0}).h, 1.0);
+  EXPECT_THROW(MakeBarrier("plane", {{"depth_m", {-1.0}}}), std::invalid_argument);
+  // and a name cannot be taken twice, nor a table's name, nor an empty one
+  const auto make = [](ParameterReader&) { return std::make_unique<Plane>(1.0); };
+  EXPECT_THROW(RegisterBarrier("plane", make), std::invalid_argument);
+  EXPECT_THROW(RegisterBarrier("descending", make), std::invalid_argument);
+  EXPECT_THROW(RegisterBarrier("", make), std::invalid_argument);
+  EXPECT_THROW(RegisterBarrier("empty", BarrierFactory()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace cbfnav::core

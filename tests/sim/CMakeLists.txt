@@ -9,6 +9,9 @@ cbfnav_add_test(mission_flight_test SOURCES mission_flight_test.cc LIBS cbfnav::
 target_compile_definitions(mission_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cbfnav_add_test(mission_config_test SOURCES mission_config_test.cc LIBS cbfnav::sim)
 target_compile_definitions(mission_config_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Barriers by name: a test's own barriers registered and flown by config (issue 11).
+cbfnav_add_test(barrier_by_name_test SOURCES barrier_by_name_test.cc LIBS cbfnav::sim)
+target_compile_definitions(barrier_by_name_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Far targets: reachable ones land, the others return to the base (issue 10).
 cbfnav_add_test(far_target_test SOURCES far_target_test.cc LIBS cbfnav::sim TIMEOUT 600)
 target_compile_definitions(far_target_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -22,6 +22,8 @@ ShardIdentity Identity(int shard, int shards) {
   id.filter = "cbf_qp";
   id.backend = "analytic";
   id.fallback_backend = "analytic";
+  id.ascending_barrier = "visual_locking";
+  id.descending_barrier = "descending";
   id.shard = shard;
   id.shards = shards;
   return id;
@@ -91,6 +93,8 @@ TEST(CheckShardsTest, MixedCampaignsAreNamedWithTheirFolders) {
   refused_when([](ShardIdentity* i) { i->backend = "ipopt"; }, {"backends", "ipopt"});
   refused_when([](ShardIdentity* i) { i->fallback_backend = ""; }, {"fallback backends"});
   refused_when([](ShardIdentity* i) { i->filter = "passthrough"; }, {"filters"});
+  refused_when([](ShardIdentity* i) { i->descending_barrier = "flat"; },
+               {"barriers", "visual_locking / flat"});
   // Shards of 2 and of 3 of the same campaign.
   std::vector<ShardFolder> shards = {Shard(0, 2), Shard(1, 3), Shard(2, 3)};
   ExpectRefused(shards, {"shard counts n"});

@@ -1,7 +1,9 @@
 #include "cbfnav/core/barriers/barrier_registry.h"
 
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "cbfnav/core/barriers/descending_cbf.h"
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
@@ -38,23 +40,75 @@ constexpr BarrierEntry kBarriers[] = {
     {"descending", &MakeDescending},         // eq. (dcbf)
 };
 
+// The barriers added at run time (RegisterBarrier), after the table's.
+struct AddedBarriers {
+  std::mutex mutex;
+  std::vector<std::pair<std::string, BarrierFactory>> entries;
+};
+
+AddedBarriers& Added() {
+  static AddedBarriers added;
+  return added;
+}
+
+BarrierFactory FindBuiltIn(std::string_view name) {
+  for (const BarrierEntry& entry : kBarriers) {
+    if (entry.name == name) return entry.make;
+  }
+  return {};
+}
+
+// Call with added.mutex held.
+const BarrierFactory* FindAdded(const AddedBarriers& added, std::string_view name) {
+  for (const auto& [added_name, factory] : added.entries) {
+    if (added_name == name) return &factory;
+  }
+  return nullptr;
+}
+
+// The factory registered as `name`, or an empty one.
+BarrierFactory FindFactory(std::string_view name) {
+  if (BarrierFactory built_in = FindBuiltIn(name)) return built_in;
+  AddedBarriers& added = Added();
+  const std::lock_guard lock(added.mutex);
+  const BarrierFactory* found = FindAdded(added, name);
+  return found != nullptr ? *found : BarrierFactory();
+}
+
 }  // namespace
 
 std::vector<std::string> KnownBarrierNames() {
   std::vector<std::string> names;
   for (const BarrierEntry& entry : kBarriers) names.emplace_back(entry.name);
+  AddedBarriers& added = Added();
+  const std::lock_guard lock(added.mutex);
+  for (const auto& entry : added.entries) names.push_back(entry.first);
   return names;
 }
 
 std::unique_ptr<BarrierFunction> MakeBarrier(std::string_view name, const ParameterMap& params) {
-  for (const BarrierEntry& entry : kBarriers) {
-    if (entry.name != name) continue;
+  if (const BarrierFactory factory = FindFactory(name)) {
     ParameterReader reader("barrier '" + std::string(name) + "'", params);
-    return entry.make(reader);
+    std::unique_ptr<BarrierFunction> barrier = factory(reader);
+    if (barrier == nullptr) {
+      throw std::invalid_argument("barrier '" + std::string(name) + "': its factory made none");
+    }
+    return barrier;
   }
   std::string known;
   for (const std::string& n : KnownBarrierNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown barrier '" + std::string(name) + "'; known: " + known);
+}
+
+void RegisterBarrier(std::string name, BarrierFactory factory) {
+  if (name.empty()) throw std::invalid_argument("RegisterBarrier: the name is empty");
+  if (!factory) throw std::invalid_argument("RegisterBarrier '" + name + "': no factory");
+  AddedBarriers& added = Added();
+  const std::lock_guard lock(added.mutex);
+  if (FindBuiltIn(name) || FindAdded(added, name) != nullptr) {
+    throw std::invalid_argument("RegisterBarrier: '" + name + "' is already registered");
+  }
+  added.entries.emplace_back(std::move(name), std::move(factory));
 }
 
 }  // namespace cbfnav::core

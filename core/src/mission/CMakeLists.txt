@@ -1,6 +1,7 @@
 target_sources(cbfnav_core PRIVATE
   mission_phase.cc
   mission_params.cc
+  mission_barriers.cc
   mission.cc
   mission_guards.cc
   mission_guard_values.cc

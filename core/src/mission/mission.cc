@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cbfnav/core/mission/mission_barriers.h"
+
 namespace cbfnav::core {
 namespace {
 
@@ -28,11 +30,13 @@ double YawOfBodyIn(const FramePose& frame_in_D) {
 }
 
 Mission::Mission(const MissionParams& params, std::unique_ptr<SafetyFilter> filter)
-    : params_(params), filter_(std::move(filter)), vcbf_(params.vcbf) {
+    : params_(params), filter_(std::move(filter)) {
   if (std::string why = params_.Validate(); !why.empty()) {
     throw std::invalid_argument("mission: " + why);
   }
   if (filter_ == nullptr) throw std::invalid_argument("mission: no safety filter given");
+  ascending_barrier_ = MakeAscendingBarrier(params_);
+  descending_barrier_ = MakeDescendingBarrier(params_);
   switches_.reserve(kSwitchLogCapacity);
   Reset();
 }
@@ -44,7 +48,8 @@ void Mission::Reset() {
   switches_.clear();
   switches_dropped_ = 0;
   failsafe_engaged_ = false;
-  dcbf_.set_params({.K1 = 0.0, .K2 = 0.0, .K3 = params_.focus_altitude_m});
+  dcbf_params_ = {.K1 = 0.0, .K2 = 0.0, .K3 = params_.focus_altitude_m};
+  descending_barrier_->SetSwitchingParams(dcbf_params_);
   target_streak_ = 0;
   target_streak_stamp_s_ = -1.0;
   farthest_m_.reset();
@@ -78,8 +83,9 @@ void Mission::Enter(const PhaseTransition& next, const MissionObservation& obs) 
     // pushes the drone away from the axis, so a ring narrower than the wind's drift would push
     // it off the site (docs/deviations.md).
     const double r_min = landing ? params_.min_funnel_radius_m : 0.0;
-    dcbf_.set_params(SwitchDescendingParams(
-        record.p_site_D, K3, std::max(r_min * r_min, kMinSwitchingSquaredDistance_m2)));
+    dcbf_params_ = SwitchDescendingParams(
+        record.p_site_D, K3, std::max(r_min * r_min, kMinSwitchingSquaredDistance_m2));
+    descending_barrier_->SetSwitchingParams(dcbf_params_);
   }
   if (next.phase == MissionPhase::kTouchdown || next.phase == MissionPhase::kFailsafe) {
     descent_started_ = next.phase == MissionPhase::kFailsafe;
@@ -88,7 +94,7 @@ void Mission::Enter(const PhaseTransition& next, const MissionObservation& obs) 
     still_since_s_.reset();
     contact_since_s_.reset();
   }
-  record.dcbf = dcbf_.params();
+  record.dcbf = dcbf_params_;
   outside_funnel_since_s_.reset();
   lost_at_ceiling_since_s_.reset();
   phase_ = next.phase;
@@ -174,7 +180,7 @@ void Mission::Command(const MissionObservation& obs) {
           phase_ == MissionPhase::kTakeOff
               ? Eigen::Vector3d(K.x() * p_D_W.x(), K.y() * p_D_W.y(), -params_.v_max_mps.z())
               : params_.u_D_apriori;
-      CommandInFrame(obs.base, obs.t_s, u_nom, vcbf_, p_D_W, params_.alpha_v);
+      CommandInFrame(obs.base, obs.t_s, u_nom, *ascending_barrier_, p_D_W, params_.alpha_v);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
       if (phase_ == MissionPhase::kTakeOff && !command_.filtered) {
         command_.u = Eigen::Vector3d(0.0, 0.0, -MaxClimbSpeed(altitude_m_));
@@ -192,9 +198,9 @@ void Mission::Command(const MissionObservation& obs) {
       const Eigen::Vector3d p_F_D = site_known ? site->pose.p_F_D() : Eigen::Vector3d::Zero();
       // The paper writes u_T = K p_T^D, which points away from the target; this is the
       // attractive form toward the goal above the site (docs/deviations.md).
-      const Eigen::Vector3d goal_F(0.0, 0.0, -dcbf_.params().K3);
+      const Eigen::Vector3d goal_F(0.0, 0.0, -dcbf_params_.K3);
       const Eigen::Vector3d u_nom = K.cwiseProduct(goal_F - p_F_D);
-      CommandInFrame(site, obs.t_s, u_nom, dcbf_, p_F_D, params_.alpha_d);
+      CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, params_.alpha_d);
       if (command_.filtered) command_.h_d = command_.filter.h;
       break;
     }

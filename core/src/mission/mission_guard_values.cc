@@ -126,7 +126,7 @@ void Mission::EvaluateSiteGuards(const MissionObservation& obs, MissionGuardValu
   g->heading_aligned = std::abs(YawOfBodyIn(site->pose)) < params_.heading_tolerance_rad;
   g->in_landing_region =
       p_F_D.z() >= -(params_.landing_altitude_m + params_.landing_region_tolerance_m);
-  const double K1 = dcbf_.params().K1;
+  const double K1 = dcbf_params_.K1;
   const bool outside = phase_ == MissionPhase::kLanding && K1 > 0.0 &&
                        p_F_D.head<2>().norm() > params_.funnel_abort_ratio / std::sqrt(K1);
   if (!outside) outside_funnel_since_s_.reset();

@@ -83,6 +83,9 @@ std::string CheckShards(const std::vector<ShardFolder>& shards) {
   CheckSame(shards, "backends", [](const ShardIdentity& i) { return i.backend; }, &problems);
   CheckSame(shards, "fallback backends",
             [](const ShardIdentity& i) { return i.fallback_backend; }, &problems);
+  CheckSame(shards, "barriers", [](const ShardIdentity& i) {
+    return i.ascending_barrier + " / " + i.descending_barrier;
+  }, &problems);
   CheckSame(shards, "shard counts n",
             [](const ShardIdentity& i) { return std::to_string(i.shards); }, &problems);
   if (!problems.empty()) return Join(problems, "; ");

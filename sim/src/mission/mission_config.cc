@@ -22,6 +22,10 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
 }
 
 void ReadMission(YamlFields f, core::MissionParams* p) {
+  f.String("ascending_barrier", &p->ascending_barrier);
+  f.Parameters("ascending_barrier_params", &p->ascending_barrier_params);
+  f.String("descending_barrier", &p->descending_barrier);
+  f.Parameters("descending_barrier_params", &p->descending_barrier_params);
   f.Number("takeoff_altitude_m", &p->takeoff_altitude_m);
   f.Number("max_altitude_m", &p->max_altitude_m);
   f.Number("ceiling_gain_per_s", &p->ceiling_gain_per_s);

@@ -7,9 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cbfnav/core/barriers/descending_cbf.h"
-#include "cbfnav/core/barriers/visual_locking_cbf.h"
 #include "cbfnav/core/filters/cbf_qp_filter.h"
+#include "cbfnav/core/mission/mission_barriers.h"
 #include "cbfnav/sim/faults/faulty_imu.h"
 #include "cbfnav/sim/faults/faulty_pose_source.h"
 #include "cbfnav/sim/faults/faulty_qp_solver.h"
@@ -248,8 +247,11 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
   }
   SafetyFilterWithFaults filter = MakeFilter(s);
   core::Autopilot autopilot(s.autopilot, std::move(filter.filter));
-  const core::VisualLockingCbf true_vcbf(s.autopilot.mission.vcbf);
-  core::DescendingCbf true_dcbf;
+  // The mission's barriers at the true state, for the judge.
+  const std::unique_ptr<core::BarrierFunction> true_vcbf =
+      core::MakeAscendingBarrier(s.autopilot.mission);
+  const std::unique_ptr<core::BarrierFunction> true_dcbf =
+      core::MakeDescendingBarrier(s.autopilot.mission);
   // The real camera, for the time the markers were out of its image (ideal sensing has none:
   // the mission's camera model stands in).
   const MarkerVisibility visibility(
@@ -286,12 +288,12 @@ MissionResult MissionSimulation::Run(const std::function<void(const MissionProgr
       row.p_T_D_true = world.ToTarget(truth.p_W_D);
       row.p_D_W_true = -(truth.q_W_D.conjugate() * truth.p_W_D);
       row.v_W_true = truth.v_W;
-      row.h_v_true = true_vcbf.Evaluate(row.p_D_W_true).h;
-      true_dcbf.set_params(autopilot.mission().dcbf_params());
+      row.h_v_true = true_vcbf->Evaluate(row.p_D_W_true).h;
+      true_dcbf->SetSwitchingParams(autopilot.mission().dcbf_params());
       // The DCBF's argument is the drone in the landing site's frame: T, or W on return.
       row.h_d_true = true_dcbf
-                         .Evaluate(command.site == core::LandingSite::kTarget ? row.p_T_D_true
-                                                                              : row.p_W_D_true)
+                         ->Evaluate(command.site == core::LandingSite::kTarget ? row.p_T_D_true
+                                                                               : row.p_W_D_true)
                          .h;
       row.wind_speed_mps = wind.velocity_W().norm();
       row.rotor_speed_radps = out.rotor_speed_radps;

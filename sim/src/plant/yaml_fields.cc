@@ -117,6 +117,30 @@ void YamlFields::StringMap(const char* key, std::map<std::string, std::string>* 
   }
 }
 
+void YamlFields::Parameters(const char* key, core::ParameterMap* value) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  const std::string expected = "a map of name: number or name: [numbers]";
+  if (!n.IsMap()) Fail(key, n, expected);
+  core::ParameterMap read;
+  for (const auto& entry : n) {
+    const std::string name = KeyText(entry.first, source_, Join(path_, key));
+    std::vector<double>& numbers = read[name];
+    try {
+      if (entry.second.IsScalar()) {
+        numbers.push_back(entry.second.as<double>());
+      } else if (entry.second.IsSequence() && entry.second.size() > 0) {
+        for (const auto& item : entry.second) numbers.push_back(item.as<double>());
+      } else {
+        throw YAML::Exception(YAML::Mark(), "not numbers");
+      }
+    } catch (const YAML::Exception&) {
+      Fail(std::string(key) + "." + name, entry.second, "a number or a list of numbers");
+    }
+  }
+  *value = std::move(read);
+}
+
 void YamlFields::Seed(const char* key, std::uint64_t* value) {
   const YAML::Node n = Find(key);
   if (!n) return;

@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "cbfnav/core/common/parameter_map.h"
+
 namespace cbfnav::sim {
 
 /// Reads one YAML map into typed fields, keeping the key path for error messages and the keys
@@ -27,6 +29,8 @@ class YamlFields {
   void OneOf(const char* key, std::string* value, std::initializer_list<const char*> allowed);
   /// A map of scalar values read as strings (e.g. a backend's options).
   void StringMap(const char* key, std::map<std::string, std::string>* value);
+  /// A map of named numbers or lists of numbers (e.g. a barrier's parameters).
+  void Parameters(const char* key, core::ParameterMap* value);
   void Seed(const char* key, std::uint64_t* value);
   /// A whole number (ranges are the struct's Validate()'s to check).
   void Integer(const char* key, int* value);

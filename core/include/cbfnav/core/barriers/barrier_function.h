@@ -6,6 +6,8 @@
 
 namespace cbfnav::core {
 
+struct DescendingCbfParams;  // descending_cbf.h
+
 /// A barrier's value and gradient at one point of its argument p.
 struct BarrierEvaluation {
   double h = 0.0;                                    ///< > 0 safe, 0 on the boundary
@@ -32,6 +34,12 @@ class BarrierFunction {
   /// s in p' = s u: +1 when p is the drone's own position in a fixed frame, -1 when p is a fixed
   /// frame's origin seen from the drone.
   virtual double kinematics_sign() const { return 1.0; }
+
+  /// The mission's switching rule (eq. K1_K2) hands the barrier of the descending phases the
+  /// funnel's K1, K2 and K3 at every switch into approaching or landing, and K3 = the focus
+  /// altitude at reset. A barrier without such gains keeps its shape: the default ignores them.
+  /// Must not allocate; the gains are always finite and >= 0.
+  virtual void SetSwitchingParams(const DescendingCbfParams& /*params*/) {}
 };
 
 }  // namespace cbfnav::core

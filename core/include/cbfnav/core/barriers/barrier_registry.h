@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -10,7 +11,12 @@
 
 namespace cbfnav::core {
 
-/// The names of all registered barrier functions, in registration order.
+/// Makes one barrier from its parameters: reads them through `reader` (which names the barrier in
+/// its errors), calls reader.RejectUnknownKeys(), and throws std::invalid_argument for a bad value.
+using BarrierFactory = std::function<std::unique_ptr<BarrierFunction>(ParameterReader& reader)>;
+
+/// The names of all registered barrier functions: the built-in ones in table order, then those
+/// added by RegisterBarrier in the order they were added.
 std::vector<std::string> KnownBarrierNames();
 
 /// Creates the barrier registered as `name` from its parameters (units as in the barrier's
@@ -18,5 +24,10 @@ std::vector<std::string> KnownBarrierNames();
 /// message lists the known ones), an unknown parameter or a value out of range.
 std::unique_ptr<BarrierFunction> MakeBarrier(std::string_view name,
                                              const ParameterMap& params = {});
+
+/// Adds a barrier that is not in the built-in table (a program's or a test's own), so that a
+/// mission file can name it. Thread-safe; throws std::invalid_argument for an empty name, a name
+/// already known, or no factory.
+void RegisterBarrier(std::string name, BarrierFactory factory);
 
 }  // namespace cbfnav::core

@@ -29,6 +29,7 @@ class DescendingCbf final : public BarrierFunction {
 
   std::string_view name() const override { return "descending"; }
   BarrierEvaluation Evaluate(const Eigen::Vector3d& p_T_D) const override;
+  void SetSwitchingParams(const DescendingCbfParams& params) override { set_params(params); }
 
   /// Re-parameterizes the barrier at a phase switch. Throws std::invalid_argument when invalid.
   void set_params(const DescendingCbfParams& params);

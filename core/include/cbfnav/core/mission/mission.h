@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "cbfnav/core/barriers/barrier_function.h"
 #include "cbfnav/core/barriers/descending_cbf.h"
-#include "cbfnav/core/barriers/visual_locking_cbf.h"
 #include "cbfnav/core/filters/safety_filter.h"
 #include "cbfnav/core/frames/relative_pose.h"
 #include "cbfnav/core/mission/mission_guards.h"
@@ -96,7 +96,8 @@ class Mission {
   /// Phase switches logged without allocation; later ones are counted (switches_dropped()).
   static constexpr std::size_t kSwitchLogCapacity = 256;
 
-  /// Throws std::invalid_argument when params.Validate() fails or `filter` is null.
+  /// Makes the barriers params names (mission_barriers.h). Throws std::invalid_argument when
+  /// params.Validate() fails or `filter` is null.
   Mission(const MissionParams& params, std::unique_ptr<SafetyFilter> filter);
 
   /// Back to take-off with an empty switch log.
@@ -109,7 +110,10 @@ class Mission {
   LandingSite site() const { return site_; }
   /// The failsafe descent was entered (the mission then ends wherever the drone comes down).
   bool failsafe_engaged() const { return failsafe_engaged_; }
-  const DescendingCbfParams& dcbf_params() const { return dcbf_.params(); }
+  /// The funnel gains of eq. (K1_K2) set at the last switch (K3 = the focus altitude before).
+  const DescendingCbfParams& dcbf_params() const { return dcbf_params_; }
+  const BarrierFunction& ascending_barrier() const { return *ascending_barrier_; }
+  const BarrierFunction& descending_barrier() const { return *descending_barrier_; }
   const std::vector<PhaseSwitch>& switches() const { return switches_; }
   /// Switches beyond kSwitchLogCapacity, not logged.
   int switches_dropped() const { return switches_dropped_; }
@@ -141,8 +145,9 @@ class Mission {
 
   MissionParams params_;
   std::unique_ptr<SafetyFilter> filter_;
-  VisualLockingCbf vcbf_;
-  DescendingCbf dcbf_;
+  std::unique_ptr<BarrierFunction> ascending_barrier_;   // take-off and ascending
+  std::unique_ptr<BarrierFunction> descending_barrier_;  // approaching and landing
+  DescendingCbfParams dcbf_params_;  // the switching rule's gains, handed to descending_barrier_
   MissionPhase phase_ = MissionPhase::kTakeOff;
   LandingSite site_ = LandingSite::kTarget;
   MissionCommand command_;

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
+#include "cbfnav/core/common/parameter_map.h"
 
 namespace cbfnav::core {
 
@@ -24,6 +25,18 @@ struct MissionParams {
   /// admissible box's climb bound shrinks to zero at the ceiling (the box is the vehicle's limit,
   /// so every filtered phase and every reacquisition climb keeps it).
   double ceiling_gain_per_s = 1.0;
+
+  // The barriers, by their names in the registry (barrier_registry.h; mission_barriers.h makes
+  // them). The paper's: the VCBF while taking off and ascending, the DCBF after.
+  /// The barrier of take-off and ascending. Its argument is the base seen from the drone, p_D^W.
+  std::string ascending_barrier = "visual_locking";
+  /// Its parameters. "visual_locking" takes its cone from `vcbf` (which the reachability check
+  /// and the switching guard use too), so these may not set p_D_C or theta_f_rad for it.
+  ParameterMap ascending_barrier_params;
+  /// The barrier of approaching and landing. Its argument is the drone in the landing site's
+  /// frame, p_T^D (p_W^D on return); the switching rule sets its K1, K2, K3 (eq. K1_K2).
+  std::string descending_barrier = "descending";
+  ParameterMap descending_barrier_params;  ///< its parameters at construction
 
   // Ascending (frame W, VCBF).
   Eigen::Vector3d u_D_apriori{1.0, 0.0, 0.0};  ///< a-priori velocity toward the target, body, m/s
@@ -94,7 +107,8 @@ struct MissionParams {
   /// the funnel a gust's tilt can take the marker out of the frame for a few frames.
   double landing_loss_abort_s = 1.0;
 
-  /// Empty when valid, otherwise the first bad field, its value and the expected range.
+  /// Empty when valid, otherwise the first bad field, its value and the expected range (for a
+  /// barrier: its name and why the registry cannot make it).
   std::string Validate() const;
 };
 

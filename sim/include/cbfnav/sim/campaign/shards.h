@@ -17,6 +17,7 @@ struct ShardIdentity {
   std::uint64_t seed = 0;
   int runs = 0;
   std::string sensing, filter, backend, fallback_backend;
+  std::string ascending_barrier, descending_barrier;  ///< the mission's, by registered name
   int shard = 0, shards = 1;  ///< shard i of n: the runs whose index % n == i
 };
 
@@ -28,7 +29,7 @@ struct ShardFolder {
 };
 
 /// Empty when `shards` are exactly the shards 0..n-1 of one campaign: the same n, campaign and
-/// mission file contents, seed, run count, sensing, filter and backends, each shard once, each
+/// mission file contents, seed, run count, sensing, filter, backends and barriers, each shard once, each
 /// holding exactly its runs (ShardIndices), none missing or doubled. Otherwise a message that
 /// names what is missing, doubled or mixed, and in which folder.
 std::string CheckShards(const std::vector<ShardFolder>& shards);

@@ -1,0 +1,20 @@
+#pragma once
+
+#include <memory>
+
+#include "cbfnav/core/barriers/barrier_function.h"
+#include "cbfnav/core/mission/mission_params.h"
+
+namespace cbfnav::core {
+
+/// The barrier of take-off and ascending that params.ascending_barrier names, from the registry
+/// (barrier_registry.h) with params.ascending_barrier_params; "visual_locking" (eq. vcbf) takes
+/// its cone from params.vcbf. Throws std::invalid_argument for an unknown name or a bad parameter.
+std::unique_ptr<BarrierFunction> MakeAscendingBarrier(const MissionParams& params);
+
+/// The barrier of approaching and landing that params.descending_barrier names, with
+/// params.descending_barrier_params; the mission sets its funnel gains at every switch
+/// (BarrierFunction::SetSwitchingParams, eq. K1_K2). Throws std::invalid_argument likewise.
+std::unique_ptr<BarrierFunction> MakeDescendingBarrier(const MissionParams& params);
+
+}  // namespace cbfnav::core

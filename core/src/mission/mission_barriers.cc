@@ -1,0 +1,34 @@
+#include "cbfnav/core/mission/mission_barriers.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "cbfnav/core/barriers/barrier_registry.h"
+
+namespace cbfnav::core {
+
+std::unique_ptr<BarrierFunction> MakeAscendingBarrier(const MissionParams& params) {
+  ParameterMap barrier_params = params.ascending_barrier_params;
+  if (params.ascending_barrier == "visual_locking") {
+    // One cone for the barrier, the reachability check and the switching guard.
+    for (const char* key : {"p_D_C", "theta_f_rad"}) {
+      if (barrier_params.contains(key)) {
+        throw std::invalid_argument(
+            std::string("ascending_barrier_params.") + key +
+            ": the visual_locking barrier's cone is the mission's p_D_C and theta_f");
+      }
+    }
+    const Eigen::Vector3d& p_D_C = params.vcbf.p_D_C;
+    barrier_params["p_D_C"] = {p_D_C.x(), p_D_C.y(), p_D_C.z()};
+    barrier_params["theta_f_rad"] = {params.vcbf.theta_f_rad};
+    barrier_params.try_emplace("min_horizontal_distance_m",
+                               std::vector<double>{params.vcbf.min_horizontal_distance_m});
+  }
+  return MakeBarrier(params.ascending_barrier, barrier_params);
+}
+
+std::unique_ptr<BarrierFunction> MakeDescendingBarrier(const MissionParams& params) {
+  return MakeBarrier(params.descending_barrier, params.descending_barrier_params);
+}
+
+}  // namespace cbfnav::core
