@@ -1,6 +1,7 @@
 target_sources(cbfnav_sim PRIVATE
   camera_pose_source.cc
   marker_visibility.cc
+  mission_flight.cc
   mission_simulation.cc
   mission_config.cc
   mission_reach.cc)
