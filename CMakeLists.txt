@@ -3,6 +3,7 @@ project(cbfnav VERSION 0.1.0 LANGUAGES CXX)
 
 # A CBF-adaptive architecture for visual UAV navigation between two ground robots
 # (Sankaranarayanan et al., ICRA 2024). Modules, in dependency order:
+#   frames (the shared types; Eigen) <- every module;
 #   solvers (Eigen, Ipopt, NLopt) <- core (barriers, filters, controllers, mission)
 #   <- estimation (OpenCV ArUco, Ceres) and sim (plant, wind, sensors, camera) <- apps;
 #   mavlink (the MAVLink v2 codec, links and PX4's conventions; Eigen only) <- apps
@@ -45,6 +46,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CbfnavDependencies)
 include(CbfnavHelpers)
 
+add_subdirectory(frames)
 add_subdirectory(solvers)
 add_subdirectory(core)
 add_subdirectory(estimation)
@@ -52,6 +54,10 @@ add_subdirectory(sim)
 add_subdirectory(mavlink)
 add_subdirectory(apps)
 include(CbfnavInstall)
+# Module boundaries (issue 11): marker estimation links no QP solver. tests/CMakeLists.txt checks
+# the link line itself too.
+set(CBFNAV_SOLVER_LIBS "cbfnav_solvers|cbfnav::solvers|ipopt|nlopt|mumps")
+cbfnav_check_link_closure(cbfnav_estimate FORBIDDEN "${CBFNAV_SOLVER_LIBS}")
 
 if(CBFNAV_BUILD_TESTS)
   enable_testing()

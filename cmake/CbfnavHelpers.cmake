@@ -1,22 +1,75 @@
 include(GNUInstallDirs)
 
-# cbfnav_add_library(<module> SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# cbfnav_add_library(<module> [HEADER_ONLY] SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
 #   One library target per module folder: cbfnav_<module>, aliased cbfnav::<module> (the name
 #   find_package(cbfnav) gives it too), public headers under <module>/include/cbfnav/<module>/,
 #   installed with its headers into the cbfnavTargets export (cmake/CbfnavInstall.cmake).
+#   HEADER_ONLY makes it an INTERFACE library (no sources, no PRIVATE_LIBS).
 function(cbfnav_add_library module)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
-  add_library(cbfnav_${module} ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "HEADER_ONLY" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  if(ARG_HEADER_ONLY)
+    add_library(cbfnav_${module} INTERFACE)
+    set(scope INTERFACE)
+  else()
+    add_library(cbfnav_${module} ${ARG_SOURCES})
+    set(scope PUBLIC)
+  endif()
   add_library(cbfnav::${module} ALIAS cbfnav_${module})
   set_target_properties(cbfnav_${module} PROPERTIES EXPORT_NAME ${module})
-  target_include_directories(cbfnav_${module} PUBLIC
+  target_include_directories(cbfnav_${module} ${scope}
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(cbfnav_${module} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  target_link_libraries(cbfnav_${module} ${scope} ${ARG_PUBLIC_LIBS})
+  if(ARG_PRIVATE_LIBS)
+    target_link_libraries(cbfnav_${module} PRIVATE ${ARG_PRIVATE_LIBS})
+  endif()
   install(TARGETS cbfnav_${module} EXPORT cbfnavTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# cbfnav_check_link_closure(<target> FORBIDDEN <regex>)
+#   Fails the configuration when anything <target> links, directly or through the link interfaces
+#   of what it links (a static library's private dependencies included), matches <regex> (lower
+#   case): a module boundary that the build keeps. Call it once every target is defined.
+function(cbfnav_check_link_closure target)
+  cmake_parse_arguments(ARG "" "FORBIDDEN" "" ${ARGN})
+  set(seen "")
+  set(queue ${target})
+  while(queue)
+    list(POP_FRONT queue item)
+    # $<LINK_ONLY:x> is still linked; other generator expressions and directory markers are not
+    # names of libraries.
+    string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" item "${item}")
+    if(item MATCHES "^\\$<|^::@" OR item IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${item})
+    string(TOLOWER "${item}" lower)
+    if(lower MATCHES "${ARG_FORBIDDEN}")
+      message(FATAL_ERROR "${target} links ${item} (forbidden: ${ARG_FORBIDDEN}); what it links: ${seen}")
+    endif()
+    if(NOT TARGET ${item})
+      continue()
+    endif()
+    get_target_property(aliased ${item} ALIASED_TARGET)
+    if(aliased)
+      list(APPEND queue ${aliased})
+      continue()
+    endif()
+    get_target_property(type ${item} TYPE)
+    set(properties INTERFACE_LINK_LIBRARIES)
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      list(APPEND properties LINK_LIBRARIES)
+    endif()
+    foreach(property ${properties})
+      get_target_property(libs ${item} ${property})
+      if(libs)
+        list(APPEND queue ${libs})
+      endif()
+    endforeach()
+  endwhile()
 endfunction()
 
 # cbfnav_install_app(<target>): a command-line program, installed into bin/.

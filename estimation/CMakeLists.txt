@@ -16,5 +16,5 @@ cbfnav_add_library(estimation
     src/reprojection_refiner.cc
     src/tracking_localizer.cc
     src/yaml_checks.cc
-  PUBLIC_LIBS cbfnav::core Eigen3::Eigen opencv_core
+  PUBLIC_LIBS cbfnav::frames Eigen3::Eigen opencv_core
   PRIVATE_LIBS Ceres::ceres ${OpenCV_LIBS} yaml-cpp)

@@ -108,8 +108,8 @@ const char* ToString(PoseStatus status) {
   return "unknown";
 }
 
-core::FramePose LayoutPoseEstimate::ToFramePose() const {
-  core::FramePose pose;
+frames::FramePose LayoutPoseEstimate::ToFramePose() const {
+  frames::FramePose pose;
   pose.valid = valid();
   if (!pose.valid) return pose;
   pose.p_D_F = p_D_F;

@@ -22,8 +22,8 @@ const LayoutPoseEstimate* LocalizationFrame::Find(const std::string& frame) cons
   return nullptr;
 }
 
-core::RelativePoseMeasurement ToRelativePoseMeasurement(const LocalizationFrame& frame) {
-  core::RelativePoseMeasurement m;
+frames::RelativePoseMeasurement ToRelativePoseMeasurement(const LocalizationFrame& frame) {
+  frames::RelativePoseMeasurement m;
   m.stamp_s = frame.stamp_s;
   if (const LayoutPoseEstimate* base = frame.Find("W")) m.base = base->ToFramePose();
   if (const LayoutPoseEstimate* target = frame.Find("T")) m.target = target->ToFramePose();

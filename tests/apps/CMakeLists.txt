@@ -10,6 +10,20 @@ target_compile_definitions(cbfnav_fly_test PRIVATE CBFNAV_PATH="$<TARGET_FILE:cb
                            CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cbfnav_fly_test cbfnav)
 
+# The link line of cbfnav-estimate names no solver library (issue 11); cbfnav's does, which shows
+# that the check can fail. The Makefile generators write each link line to link.txt.
+if(CMAKE_GENERATOR MATCHES "Makefiles")
+  foreach(app cbfnav_estimate cbfnav)
+    add_test(NAME ${app}_link_line_names_no_solver
+             COMMAND ${CMAKE_COMMAND}
+                     -DLINK_TXT=${CMAKE_BINARY_DIR}/apps/${app}/CMakeFiles/${app}.dir/link.txt
+                     -DFORBIDDEN=${CBFNAV_SOLVER_LIBS}
+                     -P ${PROJECT_SOURCE_DIR}/cmake/CheckLinkLine.cmake)
+    set_tests_properties(${app}_link_line_names_no_solver PROPERTIES LABELS apps)
+  endforeach()
+  set_tests_properties(cbfnav_link_line_names_no_solver PROPERTIES WILL_FAIL TRUE)
+endif()
+
 # The offboard app's adapter, protocol state machine and vehicle file, without processes.
 cbfnav_add_test(offboard_unit_test
   SOURCES offboard_adapter_test.cc offboard_session_test.cc

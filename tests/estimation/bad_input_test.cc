@@ -24,7 +24,7 @@ void ExpectNoPose(const LocalizationFrame& f, PoseStatus why) {
     EXPECT_EQ(e.status, why) << e.layout << ": " << ToString(e.status);
     EXPECT_FALSE(e.ToFramePose().valid);
   }
-  const core::RelativePoseMeasurement m = ToRelativePoseMeasurement(f);
+  const frames::RelativePoseMeasurement m = ToRelativePoseMeasurement(f);
   EXPECT_FALSE(m.base.valid);
   EXPECT_FALSE(m.target.valid);
 }

@@ -58,7 +58,7 @@ TEST(LayoutPose, CameraStraightAboveTheBaseAtOneMetre) {
   EXPECT_TRUE(e.p_Copt_F.isApprox(Eigen::Vector3d(0.0, 0.0, 1.0), 1e-9));
   EXPECT_LT(e.q_D_F.angularDistance(Eigen::Quaterniond::Identity()), 1e-9);
   EXPECT_LT(e.rms_refined_px, 1e-6);
-  const core::FramePose pose = e.ToFramePose();
+  const frames::FramePose pose = e.ToFramePose();
   EXPECT_TRUE(pose.valid);
   EXPECT_TRUE(pose.p_F_D().isApprox(Eigen::Vector3d(0.1, 0.0, -1.1), 1e-9));  // drone in W
 }

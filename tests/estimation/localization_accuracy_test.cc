@@ -34,7 +34,7 @@ struct Scene {
 TEST(Localization, RenderedStraightDownViewGivesTheHandComputedPose) {
   Scene s;
   const Eigen::Isometry3d T_W_D = BodyPoseWithCameraAt({0.0, 0.0, -1.0}, 0.0);
-  const core::RelativePoseMeasurement m = s.localizer.Measure(s.renderer.Render(T_W_D), 12.5);
+  const frames::RelativePoseMeasurement m = s.localizer.Measure(s.renderer.Render(T_W_D), 12.5);
   EXPECT_EQ(m.stamp_s, 12.5);
   ASSERT_TRUE(m.base.valid);
   EXPECT_LT((m.base.p_D_F - Eigen::Vector3d(-0.1, 0.0, 1.1)).norm(), 0.5e-3);

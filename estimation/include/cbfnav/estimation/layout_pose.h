@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cbfnav/core/frames/relative_pose.h"
+#include "cbfnav/frames/relative_pose.h"
 #include "cbfnav/estimation/camera_model.h"
 #include "cbfnav/estimation/marker_detector.h"
 #include "cbfnav/estimation/marker_layout.h"
@@ -78,7 +78,7 @@ struct LayoutPoseEstimate {
   Eigen::Matrix<double, 6, 6> covariance_D = Eigen::Matrix<double, 6, 6>::Zero();
 
   /// The controller's view (FramePose: valid, p_D_F, q_D_F, covariance).
-  core::FramePose ToFramePose() const;
+  frames::FramePose ToFramePose() const;
 };
 
 /// Pose of `layout`'s frame from detected corners: drops markers not in the layout (or of

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cbfnav/core/frames/relative_pose.h"
+#include "cbfnav/frames/relative_pose.h"
 #include "cbfnav/estimation/camera_model.h"
 #include "cbfnav/estimation/layout_pose.h"
 #include "cbfnav/estimation/marker_detector.h"
@@ -36,7 +36,7 @@ struct LocalizationFrame {
 };
 
 /// The controller's input: the base (frame "W") and the target (frame "T") in D.
-core::RelativePoseMeasurement ToRelativePoseMeasurement(const LocalizationFrame& frame);
+frames::RelativePoseMeasurement ToRelativePoseMeasurement(const LocalizationFrame& frame);
 
 /// Image in, relative poses out. Holds only what a real drone has: the intrinsics, the mount and
 /// the marker layouts. Per camera frame the mission calls Measure(image, stamp).
@@ -54,7 +54,7 @@ class MarkerLocalizer {
   LocalizationFrame LocalizeInRegions(const cv::Mat& image, double stamp_s,
                                       const std::vector<std::optional<SearchRegion>>& regions) const;
   /// Localize and convert: what the controller is fed in place of the ideal sensor.
-  core::RelativePoseMeasurement Measure(const cv::Mat& image, double stamp_s) const {
+  frames::RelativePoseMeasurement Measure(const cv::Mat& image, double stamp_s) const {
     return ToRelativePoseMeasurement(Localize(image, stamp_s));
   }
 
