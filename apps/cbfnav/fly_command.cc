@@ -33,6 +33,7 @@ void AddFlyCommand(CLI::App* app, FlyCommand* o) {
                 "docs/robust_lock.md)");
   fly->add_option("--filter", o->filter, "Safety filter by name (overrides the config)")
       ->check(CLI::IsMember(core::KnownSafetyFilterNames()));
+  AddBarrierOptions(fly, &o->barriers);
   fly->add_option("--fallback", o->fallback,
                   "Backend asked when the backend fails (empty: none; default: the config's)");
   fly->add_option("--seed", o->seed, "Seed of every random source (overrides the config)")
@@ -60,6 +61,7 @@ int RunFly(const FlyCommand& o) {
     }
     if (!o.filter.empty()) scenario.filter = o.filter;
     if (o.robust_lock) scenario.autopilot.mission.robust_margin.enabled = true;
+    SetBarriers(o.barriers, &scenario.autopilot.mission);
     if (o.fallback != kFromConfig) scenario.filter_options.fallback_backend = o.fallback;
     if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
     if (o.save_frames && scenario.sensing != sim::Sensing::kCamera) {

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "barrier_options.h"
+
 namespace cbfnav::app {
 
 /// Adds `cbfnav fly` to the app; the returned callback runs it and returns the exit code.
@@ -17,6 +19,7 @@ struct FlyCommand {
   std::string sensing;
   std::string filter;
   bool robust_lock = false;  ///< mission.robust_margin.enabled on
+  BarrierOptions barriers;
   std::string fallback = kFromConfig;
   long long seed = -1;
   bool save_frames = false;

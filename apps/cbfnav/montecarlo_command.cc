@@ -38,6 +38,10 @@ std::pair<int, int> ParsePart(const std::string& option, const std::string& text
   return {part, parts};
 }
 
+BarrierOptions BarriersOf(const sim::ShardIdentity& identity) {
+  return {identity.ascending_barrier, identity.descending_barrier};
+}
+
 // The campaign file with the command line's overrides.
 sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
   if (o.config.empty()) throw std::invalid_argument("--config: a campaign file is required");
@@ -50,6 +54,7 @@ sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
   if (!o.backend.empty()) config.base.filter_options.backend = o.backend;
   if (!o.filter.empty()) config.base.filter = o.filter;
   if (o.robust_lock) config.base.autopilot.mission.robust_margin.enabled = true;
+  SetBarriers(o.barriers, &config.base.autopilot.mission);
   return config;
 }
 
@@ -57,7 +62,8 @@ sim::CampaignConfig LoadConfig(const MonteCarloCommand& o) {
 std::vector<std::string> WorkerArguments(const MonteCarloCommand& o,
                                          const sim::CampaignConfig& config, int shard,
                                          int shards) {
-  std::vector<std::string> args = {
+  const core::MissionParams& mission = config.base.autopilot.mission;
+  std::vector<std::string> arguments = {
       "--config",  o.config,
       "--runs",    std::to_string(config.spec.runs),
       "--seed",    std::to_string(config.spec.seed),
@@ -66,8 +72,15 @@ std::vector<std::string> WorkerArguments(const MonteCarloCommand& o,
       "--filter",  config.base.filter,
       "--shard",   std::to_string(shard) + "/" + std::to_string(shards),
       "--quiet",   "--no-plots"};
-  if (config.base.autopilot.mission.robust_margin.enabled) args.push_back("--robust-lock");
-  return args;
+  if (mission.robust_margin.enabled) arguments.push_back("--robust-lock");
+  // Only what the command line changed: the file's parameters stay with the file's barrier.
+  if (!o.barriers.ascending.empty()) {
+    arguments.insert(arguments.end(), {"--ascending-barrier", mission.ascending_barrier});
+  }
+  if (!o.barriers.descending.empty()) {
+    arguments.insert(arguments.end(), {"--descending-barrier", mission.descending_barrier});
+  }
+  return arguments;
 }
 
 int RunCampaignCommand(const MonteCarloCommand& o) {
@@ -171,6 +184,7 @@ int RunMerge(const MonteCarloCommand& o) {
       config->base.filter_options.backend = identity.backend;
       config->base.filter = identity.filter;
       config->base.autopilot.mission.robust_margin.enabled = identity.robust_lock;
+      SetBarriers(BarriersOf(identity), &config->base.autopilot.mission);
     }
     for (const sim::ShardFolder& s : shards) runs.insert(runs.end(), s.runs.begin(), s.runs.end());
   } catch (const std::exception& e) {
@@ -211,6 +225,7 @@ void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* o) {
                "docs/robust_lock.md)");
   mc->add_option("--backend", o->backend, "QP backend of the CBF filter (overrides the config)")
       ->check(CLI::IsMember(solvers::KnownQpSolverIds()));
+  AddBarrierOptions(mc, &o->barriers);
   mc->add_flag("!--no-plots", o->plots, "Skip the figures");
   mc->add_flag("--quiet", o->quiet, "No progress line or summary");
   mc->add_option("--worst-runs", o->worst_runs,

@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "barrier_options.h"
+
 namespace cbfnav::app {
 
 /// `cbfnav montecarlo` and its `merge` step (docs/montecarlo.md).
@@ -19,6 +21,7 @@ struct MonteCarloCommand {
   std::string backend;
   std::string filter;        ///< empty: the config's
   bool robust_lock = false;  ///< mission.robust_margin.enabled on
+  BarrierOptions barriers;
   bool plots = true;
   bool quiet = false;
   int worst_runs = 6;   ///< re-flown for the trajectory figure
