@@ -134,6 +134,16 @@ void Mission::TrackMargins(const MissionObservation& obs) {
   tracking_error_mps_.Push(obs.t_s, obs.tracking_error_mps);
 }
 
+double Mission::TiltMargin(double t_s) const {
+  const RobustMarginParams& r = params_.robust_margin;
+  return r.enabled ? tilt_deviation_rad_.Max(t_s, r.window_s, r.tilt_floor_rad) : 0.0;
+}
+
+double Mission::DisturbanceBound(double t_s) const {
+  const RobustMarginParams& r = params_.robust_margin;
+  return r.enabled ? tracking_error_mps_.Max(t_s, r.window_s, r.tracking_error_floor_mps) : 0.0;
+}
+
 void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
                              const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
                              const Eigen::Vector3d& barrier_argument, double alpha,
@@ -193,17 +203,10 @@ void Mission::Command(const MissionObservation& obs) {
               : params_.u_D_apriori;
       // Only while ascending: in take-off the base's array fills the view, the VCBF is far
       // below zero, and the margin would only make its condition infeasible for longer.
-      const RobustMarginParams& robust = params_.robust_margin;
-      const bool robust_here = robust.enabled && phase_ == MissionPhase::kAscending;
-      const double tilt_margin_rad =
-          robust_here ? tilt_deviation_rad_.Max(obs.t_s, robust.window_s, robust.tilt_floor_rad)
-                      : 0.0;
-      const double disturbance_mps =
-          robust_here ? tracking_error_mps_.Max(obs.t_s, robust.window_s,
-                                                robust.tracking_error_floor_mps)
-                      : 0.0;
+      const bool ascending = phase_ == MissionPhase::kAscending;
       CommandInFrame(obs.base, obs.t_s, u_nom, *ascending_barrier_, p_D_W, params_.alpha_v,
-                     tilt_margin_rad, disturbance_mps);
+                     ascending ? TiltMargin(obs.t_s) : 0.0,
+                     ascending ? DisturbanceBound(obs.t_s) : 0.0);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
       if (phase_ == MissionPhase::kTakeOff && !command_.filtered) {
         command_.u = Eigen::Vector3d(0.0, 0.0, -MaxClimbSpeed(altitude_m_));
@@ -223,13 +226,8 @@ void Mission::Command(const MissionObservation& obs) {
       // attractive form toward the goal above the site (docs/deviations.md).
       const Eigen::Vector3d goal_F(0.0, 0.0, -dcbf_params_.K3);
       const Eigen::Vector3d u_nom = K.cwiseProduct(goal_F - p_F_D);
-      const RobustMarginParams& robust = params_.robust_margin;
-      const double disturbance_mps =
-          robust.enabled && robust.descending
-              ? tracking_error_mps_.Max(obs.t_s, robust.window_s, robust.tracking_error_floor_mps)
-              : 0.0;
       CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, params_.alpha_d, 0.0,
-                     disturbance_mps);
+                     params_.robust_margin.descending ? DisturbanceBound(obs.t_s) : 0.0);
       if (command_.filtered) command_.h_d = command_.filter.h;
       break;
     }

@@ -141,6 +141,9 @@ class Mission {
                       double h_margin, double disturbance_mps);
   /// The robust margins' running estimates (RobustMarginParams), updated every step.
   void TrackMargins(const MissionObservation& observation);
+  /// The robust condition's h margin m and disturbance bound delta at t_s; 0 when it is off.
+  double TiltMargin(double t_s) const;
+  double DisturbanceBound(double t_s) const;
   void CommandTouchdown(const MissionObservation& observation);
   void CommandFailsafe(const MissionObservation& observation);
   void DetectContact(const MissionObservation& observation);
