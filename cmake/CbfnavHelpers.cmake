@@ -77,12 +77,30 @@ function(cbfnav_install_app target)
   install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
+# cbfnav_use_test_pch(<target>)
+#   Compiling a test is mostly parsing GoogleTest, Eigen and the standard library, and the test code
+#   itself needs no optimization (the libraries under test keep the build type's): in a Release
+#   build the tests compile at -O1, and every test reuses the one precompiled header of
+#   tests/test_pch.h (target cbfnav_test_pch, which compiles with the same flags).
+function(cbfnav_use_test_pch target)
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    # GCC 12 at -O1 warns falsely on libstdc++'s inlined std::string concatenation (a memcpy
+    # in char_traits.h out of bounds, which cannot happen); -O3 does not inline it there.
+    target_compile_options(${target} PRIVATE -O1
+      $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-stringop-overflow>)
+  endif()
+  if(TARGET cbfnav_test_pch AND NOT target STREQUAL "cbfnav_test_pch")
+    target_precompile_headers(${target} REUSE_FROM cbfnav_test_pch)
+  endif()
+endfunction()
+
 # cbfnav_add_test(<name> SOURCES ... LIBS ... [LABELS ...])
 #   A GoogleTest executable registered with CTest test by test.
 function(cbfnav_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  cbfnav_use_test_pch(${name})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()

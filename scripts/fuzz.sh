@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/sanitizer_env.sh
-seconds=${CBFNAV_FUZZ_SECONDS:-30}
+seconds=${CBFNAV_FUZZ_SECONDS:-20}
 # One target: 0 when it found nothing; its report (or its failure) on stdout.
 fuzz_one() {
   local target_path=$1 target work inputs

@@ -11,6 +11,7 @@ packages=(
   libssl-dev                    # sha256 of a campaign's files (cbfnav montecarlo's shard.json)
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev   # the sanitizer build and libFuzzer (scripts/sanitize.sh)
+  lld                           # links faster than BFD ld (CMakeLists.txt: CBFNAV_USE_LLD)
   python3 python3-matplotlib python3-numpy
   # The camera stream of `cbfnav sitl` / `cbfnav offboard` (RTP H.264 on UDP, as PX4's Gazebo
   # camera): x264enc (ugly), rtph264pay/depay and udpsrc/sink (good), avdec_h264 (libav).

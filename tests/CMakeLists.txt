@@ -1,3 +1,10 @@
+# The precompiled header every test reuses (cmake/CbfnavHelpers.cmake: cbfnav_use_test_pch).
+add_executable(cbfnav_test_pch test_pch_main.cc)
+target_link_libraries(cbfnav_test_pch PRIVATE GTest::gtest GTest::gtest_main GTest::gmock
+                                               Eigen3::Eigen)
+target_precompile_headers(cbfnav_test_pch PRIVATE test_pch.h)
+cbfnav_use_test_pch(cbfnav_test_pch)
+
 # Tests mirror the modules: tests/<module>/ holds the tests of <module>/.
 set(test_modules solvers core estimation sim mavlink apps install slurm)
 if(CBFNAV_SANITIZE)

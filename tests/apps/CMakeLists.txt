@@ -36,6 +36,7 @@ target_compile_definitions(offboard_unit_test PRIVATE CBFNAV_SOURCE_DIR="${PROJE
 # two cores: run alone (measured: beside the rest of the suite the frame rate fell to 20 Hz and
 # the latency doubled).
 add_executable(offboard_sitl_test offboard_sitl_test.cc)
+cbfnav_use_test_pch(offboard_sitl_test)
 target_link_libraries(offboard_sitl_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest
                       GTest::gtest_main)
 target_compile_definitions(offboard_sitl_test PRIVATE CBFNAV_PATH="$<TARGET_FILE:cbfnav>")

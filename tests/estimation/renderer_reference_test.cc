@@ -81,7 +81,9 @@ TEST_P(RendererReference, SameImageWithinTheReadNoiseAndSameCorners) {
       sq += (old_markers[i].corners_px[k] - new_markers[i].corners_px[k]).squaredNorm();
     }
   }
-  if (!old_markers.empty()) EXPECT_LT(std::sqrt(sq / (4.0 * old_markers.size())), 0.02) << c.file;
+  if (!old_markers.empty()) {
+    EXPECT_LT(std::sqrt(sq / (4.0 * old_markers.size())), 0.02) << c.file;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
