@@ -114,6 +114,15 @@ void PrintSummary(const sim::CampaignSummary& s, const std::string& out_dir) {
   std::printf("max true altitude over the base: p50 %.3f p99 %.3f max %.3f m (run %d)\n",
               s.max_altitude_m.p50, s.max_altitude_m.p99, s.max_altitude_m.worst,
               s.max_altitude_m.worst_run);
+  std::printf("navigator error at touchdown: position p50 %.4f p99 %.4f max %.4f m (%d runs), "
+              "velocity p50 %.4f p99 %.4f max %.4f m/s\n",
+              s.nav_position_error_m.p50, s.nav_position_error_m.p99,
+              s.nav_position_error_m.worst, s.nav_position_error_m.runs,
+              s.nav_velocity_error_mps.p50, s.nav_velocity_error_mps.p99,
+              s.nav_velocity_error_mps.worst);
+  std::printf("time without a fresh pose: p50 %.2f p90 %.2f p99 %.2f max %.2f s (run %d)\n",
+              s.pose_lost_s.p50, s.pose_lost_s.p90, s.pose_lost_s.p99, s.pose_lost_s.worst,
+              s.pose_lost_s.worst_run);
   std::printf("wrote %s/runs.csv, %s/summary.json, %s/shard.json\n", out_dir.c_str(),
               out_dir.c_str(), out_dir.c_str());
 }
@@ -144,6 +153,10 @@ nlohmann::json CampaignSummaryJson(const sim::CampaignSummary& s, const std::str
   j["min_h_true"] = tails;
   j["markers_out_of_image_s"] = out;
   j["max_altitude_m"] = TailJson(s.max_altitude_m, "runs_above_0");
+  j["navigator_error_at_touchdown"] = {
+      {"position_m", TailJson(s.nav_position_error_m, "runs_above_0")},
+      {"velocity_mps", TailJson(s.nav_velocity_error_mps, "runs_above_0")}};
+  j["pose_lost_s"] = TailJson(s.pose_lost_s, "runs_without_a_pose");
   nlohmann::json times = nlohmann::json::object();
   for (const auto& [phase, t] : s.mean_phase_time_s) times[phase] = t;
   j["mean_phase_time_s"] = times;

@@ -160,6 +160,13 @@ nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::Miss
       {"landing_error_m", r.touchdown ? nlohmann::json(r.landing_error_m) : nullptr},
       {"touchdown_speed_mps", r.touchdown ? nlohmann::json(r.touchdown_speed_mps) : nullptr},
       {"touchdown", touchdown},
+      {"navigator_error_at_touchdown",
+       {{"position_m", std::isnan(r.touchdown_nav_position_error_m)
+                           ? nlohmann::json(nullptr)
+                           : nlohmann::json(r.touchdown_nav_position_error_m)},
+        {"velocity_mps", std::isnan(r.touchdown_nav_velocity_error_mps)
+                             ? nlohmann::json(nullptr)
+                             : nlohmann::json(r.touchdown_nav_velocity_error_mps)}}},
       {"mission_time_s", r.mission_time_s},
       {"barriers",
        {{"ascending", scenario.autopilot.mission.ascending_barrier},

@@ -50,6 +50,11 @@ wind:
   min_airspeed_mps: 1.0
   sample_rate_hz: 100                      # shaping filters' rate, interpolated in between
   seed: 1
+  landing_gust:                            # a discrete 1-cosine gust during the landing
+    peak_speed_mps: 0.0                    # 0: none (campaign_funnel.yaml samples 2-5 m/s)
+    duration_s: 1.0                        # from onset back to calm
+    delay_s: 0.0                           # onset after the landing phase starts
+    direction_deg: 0                       # the air moves toward this heading
 
 imu:                                       # the flight controller's IMU and attitude estimate
   # model: mems reports specific force and body rate with a MEMS part's errors, and the flight

@@ -419,6 +419,11 @@ std::vector<RunOutcome> SampledRuns(int count) {
     r.cause = i % 3 == 0 ? "crashed" : (r.success ? "" : "landing_error");
     r.landing_error_m = 0.001 * std::sqrt(i + 1.0) / 3.0;
     r.mission_time_s = 20.0 + i / 7.0;
+    if (i % 3 != 0) {  // a crash has no touchdown: its navigator errors stay NaN
+      r.nav_position_error_m = 0.003 * std::sqrt(i + 2.0) / 7.0;
+      r.nav_velocity_error_mps = 0.01 / (i + 3.0);
+    }
+    r.pose_lost_s = i % 2 == 0 ? 0.0 : 0.02 * i / 3.0;
     r.min_h["h_d_landing"] = -0.01 * i / 3.0;
     r.phase_time_s["landing"] = 3.0 + i / 9.0;
     runs.push_back(r);
@@ -431,7 +436,8 @@ TEST(RunsCsvTest, RoundTripsEveryInputExactly) {
   const std::string csv = Csv(runs);
   for (const char* column : {"exposure_s", "optics_blur_px", "focal_length_error",
                              "principal_dx_px", "camera_dz_D_m", "camera_roty_D_rad",
-                             "frame_drop_probability"}) {
+                             "frame_drop_probability", "nav_position_error_m",
+                             "nav_velocity_error_mps", "pose_lost_s"}) {
     EXPECT_NE(csv.substr(0, csv.find('\n')).find(column), std::string::npos) << column;
   }
   std::istringstream in(csv);
@@ -561,6 +567,30 @@ TEST(StatisticsTest, TailsReadOnTheWorseSideByHand) {
   EXPECT_EQ(out.past_zero, 2);
   EXPECT_TRUE(std::isnan(TailOf({}, true).p50));
   EXPECT_EQ(TailOf({}, true).worst_run, -1);
+}
+
+TEST(StatisticsTest, TheNavigatorsErrorAtTouchdownCountsOnlyTheRunsThatTouchedDown) {
+  // Three runs: two touched down with navigator errors 0.01 and 0.03 m (0.1 and 0.2 m/s), one
+  // crashed without a touchdown (NaN). Blind for 0, 2 and 5 s.
+  std::vector<RunOutcome> runs(3);
+  for (int i = 0; i < 3; ++i) runs[i].index = i;
+  runs[0].nav_position_error_m = 0.01;
+  runs[0].nav_velocity_error_mps = 0.1;
+  runs[1].nav_position_error_m = 0.03;
+  runs[1].nav_velocity_error_mps = 0.2;
+  runs[0].pose_lost_s = 0.0;
+  runs[1].pose_lost_s = 2.0;
+  runs[2].pose_lost_s = 5.0;
+  const CampaignSummary s = Summarize(runs);
+  EXPECT_EQ(s.nav_position_error_m.runs, 2);
+  EXPECT_NEAR(s.nav_position_error_m.p50, 0.02, 1e-15);
+  EXPECT_EQ(s.nav_position_error_m.worst, 0.03);
+  EXPECT_EQ(s.nav_position_error_m.worst_run, 1);
+  EXPECT_NEAR(s.nav_velocity_error_mps.p50, 0.15, 1e-15);
+  EXPECT_EQ(s.pose_lost_s.runs, 3);
+  EXPECT_EQ(s.pose_lost_s.p50, 2.0);
+  EXPECT_EQ(s.pose_lost_s.worst_run, 2);
+  EXPECT_EQ(s.pose_lost_s.past_zero, 2);
 }
 
 CampaignConfig Far() { return LoadCampaignConfig(kConfigs + "campaign_far.yaml"); }

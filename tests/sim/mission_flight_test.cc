@@ -1,6 +1,7 @@
 // End-to-end flights of the paper's two settings in 5 m/s of wind with turbulence, sized for CI:
 // every backend lands within the paper's 0.02 m, the backends' trajectories agree, the switches
 // follow the phase machine, and without the barriers the base leaves the view.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -28,6 +29,19 @@ void ExpectLandedLikeThePaper(const MissionResult& r) {
   ASSERT_TRUE(r.touchdown.has_value());
   EXPECT_LE(r.landing_error_m, 0.02);  // the paper's landing platform tolerance
   EXPECT_LT(r.touchdown_speed_mps, 0.3);
+  // The navigator's error at touchdown: finite, and close to what its last logged estimate of
+  // T gave against the truth (the last position step is at most one step before touchdown).
+  ASSERT_TRUE(std::isfinite(r.touchdown_nav_position_error_m));
+  ASSERT_TRUE(std::isfinite(r.touchdown_nav_velocity_error_mps));
+  EXPECT_LT(r.touchdown_nav_position_error_m, 0.05);
+  EXPECT_LT(r.touchdown_nav_velocity_error_mps, 0.2);
+  const TrajectoryRow* last = nullptr;
+  for (const TrajectoryRow& row : r.rows) {
+    if (row.t_s <= r.touchdown->t_s && row.p_T_D_est) last = &row;
+  }
+  ASSERT_NE(last, nullptr);
+  EXPECT_NEAR(r.touchdown_nav_position_error_m, (*last->p_T_D_est - last->p_T_D_true).norm(),
+              0.01);
   // take-off -> ascending -> approaching -> landing -> touchdown -> landed, in that order
   const MissionPhase expected[] = {MissionPhase::kAscending, MissionPhase::kApproaching,
                                    MissionPhase::kLanding, MissionPhase::kTouchdown,
@@ -104,6 +118,39 @@ TEST(PassthroughFlight, WithoutTheBarriersTheBaseLeavesTheView) {
   EXPECT_LT(lost(filtered), 1.0);  // 0.59 s measured with the tuned gamma_d = 30 (was 18: 0.4 s)
   EXPECT_GT(lost(unfiltered), 2.0);
   EXPECT_LT(unfiltered.min_h_v.at("ascending"), filtered.min_h_v.at("ascending") - 0.05);
+}
+
+TEST(LandingGustFlight, TheGustHitsOnlyAfterTheLandingStartsAndReachesThePlant) {
+  // GIVEN setting 1 in calm air, flown without and with a 3 m/s gust of 1.5 s that starts 0.5 s
+  // into the landing, toward +X_W
+  MissionScenario s = Setting("setting1", Sensing::kIdeal, "analytic");
+  s.sim.wind.mean_speed_mps = 0.0;
+  s.sim.wind.turbulence = false;
+  const MissionResult calm = MissionSimulation(s).Run();
+  s.sim.wind.landing_gust = {3.0, 1.5, 0.5, 0.0};
+  const MissionResult gusty = MissionSimulation(s).Run();
+  ASSERT_EQ(calm.outcome, "landed");
+  // THEN the two flights are the same row for row until the landing phase starts ...
+  double landing_start_s = -1.0;
+  for (const core::PhaseSwitch& sw : gusty.switches) {
+    if (sw.to == MissionPhase::kLanding) landing_start_s = sw.t_s;
+  }
+  ASSERT_GT(landing_start_s, 0.0);
+  double max_gust_mps = 0.0;
+  std::size_t k = 0;
+  for (; k < std::min(calm.rows.size(), gusty.rows.size()); ++k) {
+    const TrajectoryRow &a = calm.rows[k], &b = gusty.rows[k];
+    if (a.t_s <= landing_start_s + 0.5) {
+      ASSERT_EQ(a.p_W_D_true, b.p_W_D_true) << "t = " << a.t_s;
+      EXPECT_EQ(b.wind_speed_mps, 0.0);
+    } else if (b.t_s <= landing_start_s + 2.0) {
+      max_gust_mps = std::max(max_gust_mps, b.wind_speed_mps);
+    }
+  }
+  // ... the recorded wind during the gust peaks at its 3 m/s (within a position step), and it
+  // moves the drone: the landing differs.
+  EXPECT_NEAR(max_gust_mps, 3.0, 0.05);
+  EXPECT_NE(calm.landing_error_m, gusty.landing_error_m);
 }
 
 }  // namespace

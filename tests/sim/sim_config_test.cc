@@ -47,6 +47,22 @@ TEST(SimConfig, AbsentKeysKeepTheDefaults) {
   EXPECT_EQ(c.plant.mass_kg, SimConfig{}.plant.mass_kg);
 }
 
+TEST(SimConfig, TheLandingGustIsReadFromTheWindSection) {
+  const SimConfig c = ParseSimConfig(
+      "wind:\n  landing_gust:\n    peak_speed_mps: 4\n    duration_s: 1.5\n    delay_s: 2\n"
+      "    direction_deg: 90\n",
+      "test.yaml");
+  EXPECT_EQ(c.wind.landing_gust.peak_speed_mps, 4.0);
+  EXPECT_EQ(c.wind.landing_gust.duration_s, 1.5);
+  EXPECT_EQ(c.wind.landing_gust.delay_s, 2.0);
+  EXPECT_NEAR(c.wind.landing_gust.direction_rad, std::numbers::pi / 2, 1e-15);
+  EXPECT_FALSE(SimConfig{}.wind.landing_gust.enabled());
+  EXPECT_THAT(ErrorOf("wind:\n  landing_gust:\n    duration_s: 0\n"),
+              HasSubstr("wind.landing_gust.duration_s = 0"));
+  EXPECT_THAT(ErrorOf("wind:\n  landing_gust:\n    peak: 3\n"),
+              HasSubstr("wind.landing_gust.peak: unknown key"));
+}
+
 TEST(SimConfig, BadInputNamesTheKeyTheValueAndTheExpectation) {
   EXPECT_THAT(ErrorOf("plant:\n  mass_kg: -2\n"),
               HasSubstr("test.yaml: plant.mass_kg = -2: expected a number in [0.05, 100]"));

@@ -129,5 +129,36 @@ TEST(WindParams, OutOfRangeValuesAreNamed) {
   EXPECT_THROW(DrydenWind(WindParams{}, 0.0), std::invalid_argument);
 }
 
+TEST(LandingGust, IsTheOneMinusCosineShapeAfterTheLandingStartsPlusItsDelay) {
+  // 4 m/s peak over 2 s, 1 s after the landing starts at t = 10 s, toward +Y_W (90 degrees).
+  LandingGust gust({4.0, 2.0, 1.0, std::numbers::pi / 2});
+  EXPECT_FALSE(gust.VelocityAt(11.5).has_value());  // not armed: the landing has not started
+  gust.Arm(10.0);
+  gust.Arm(20.0);  // a later call keeps the first start
+  EXPECT_FALSE(gust.VelocityAt(10.99).has_value());
+  // Half-way (t0 + T/2 = 12 s): the peak, along +Y_W; a quarter in: A/2 (1 - cos(pi/2)) = 2.
+  const auto peak = gust.VelocityAt(12.0);
+  ASSERT_TRUE(peak.has_value());
+  EXPECT_NEAR(peak->y(), 4.0, 1e-12);
+  EXPECT_NEAR(peak->x(), 0.0, 1e-12);
+  EXPECT_EQ(peak->z(), 0.0);
+  EXPECT_NEAR(gust.VelocityAt(11.5)->norm(), 2.0, 1e-12);
+  EXPECT_NEAR(gust.VelocityAt(11.0)->norm(), 0.0, 1e-12);
+  EXPECT_FALSE(gust.VelocityAt(13.01).has_value());
+  // Peak 0 is no gust at all.
+  LandingGust calm({0.0, 2.0, 0.0, 0.0});
+  calm.Arm(0.0);
+  EXPECT_FALSE(calm.VelocityAt(1.0).has_value());
+}
+
+TEST(LandingGust, OutOfRangeValuesAreNamedUnderTheWindsKey) {
+  WindParams p;
+  p.landing_gust.duration_s = 0.0;
+  EXPECT_NE(p.Validate().find("landing_gust.duration_s = 0"), std::string::npos) << p.Validate();
+  p.landing_gust = {};
+  p.landing_gust.peak_speed_mps = -1.0;
+  EXPECT_NE(p.Validate().find("landing_gust.peak_speed_mps = -1"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cbfnav::sim

@@ -94,6 +94,9 @@ CampaignConfig LoadCampaignConfig(const std::string& path) {
   ReadOptionalRange(f, section, "target_distance_m", &spec.target_distance_m);
   ReadOptionalRange(f, section, "target_bearing_deg", &spec.target_bearing_rad, true);
   f.Degrees("apriori_direction_error_deg", &spec.apriori_direction_error_rad, 0.0, 45.0);
+  ReadOptionalRange(f, section, "landing_gust_peak_mps", &spec.landing_gust_peak_mps);
+  ReadRange(f, "landing_gust_duration_s", &spec.landing_gust_duration_s);
+  ReadRange(f, "landing_gust_delay_s", &spec.landing_gust_delay_s);
   f.Number("start_offset_m", &spec.start_offset_m);
   f.Number("max_time_s", &spec.max_time_s);
   f.Number("landing_tolerance_m", &spec.landing_tolerance_m);

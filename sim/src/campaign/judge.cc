@@ -15,6 +15,9 @@ RunOutcome Record(int run_index, const SampledInputs& inputs, const MissionResul
   r.landing_error_m = result.landing_error_m;
   r.touchdown_speed_mps = result.touchdown_speed_mps;
   r.mission_time_s = result.mission_time_s;
+  r.nav_position_error_m = result.touchdown_nav_position_error_m;
+  r.nav_velocity_error_mps = result.touchdown_nav_velocity_error_mps;
+  for (const auto& [phase, t] : result.pose_lost_s) r.pose_lost_s += t;
   r.wall_time_s = result.wall_time_s;
   r.max_altitude_m = result.max_altitude_m;
   r.target_reachable = result.target_reachable;

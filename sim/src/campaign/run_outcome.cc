@@ -21,7 +21,9 @@ bool RunOutcome::operator==(const RunOutcome& o) const {
   return index == o.index && inputs == o.inputs && outcome == o.outcome && success == o.success &&
          cause == o.cause && Same(landing_error_m, o.landing_error_m) &&
          Same(touchdown_speed_mps, o.touchdown_speed_mps) &&
-         Same(mission_time_s, o.mission_time_s) && SameMap(min_h, o.min_h) &&
+         Same(mission_time_s, o.mission_time_s) && Same(nav_position_error_m, o.nav_position_error_m) &&
+         Same(nav_velocity_error_mps, o.nav_velocity_error_mps) && Same(pose_lost_s, o.pose_lost_s) &&
+         SameMap(min_h, o.min_h) &&
          SameMap(phase_time_s, o.phase_time_s) && error == o.error &&
          SameMap(markers_out_s, o.markers_out_s) && Same(max_altitude_m, o.max_altitude_m) &&
          target_reachable == o.target_reachable;

@@ -72,10 +72,19 @@ std::vector<Column> NumericColumns() {
   field("target_distance_m", [](auto& r) -> auto& { return r.inputs.target_distance_m; });
   field("target_bearing_rad", [](auto& r) -> auto& { return r.inputs.target_bearing_rad; });
   field("apriori_direction_rad", [](auto& r) -> auto& { return r.inputs.apriori_direction_rad; });
+  field("gust_peak_mps", [](auto& r) -> auto& { return r.inputs.gust_peak_mps; });
+  field("gust_duration_s", [](auto& r) -> auto& { return r.inputs.gust_duration_s; });
+  field("gust_delay_s", [](auto& r) -> auto& { return r.inputs.gust_delay_s; });
+  field("gust_direction_rad", [](auto& r) -> auto& { return r.inputs.gust_direction_rad; });
   for (std::size_t k = first_geometry_column; k < c.size(); ++k) c[k].optional = true;
   field("landing_error_m", [](auto& r) -> auto& { return r.landing_error_m; });
   field("touchdown_speed_mps", [](auto& r) -> auto& { return r.touchdown_speed_mps; });
   field("mission_time_s", [](auto& r) -> auto& { return r.mission_time_s; });
+  const std::size_t first_issue12_column = c.size();
+  field("nav_position_error_m", [](auto& r) -> auto& { return r.nav_position_error_m; });
+  field("nav_velocity_error_mps", [](auto& r) -> auto& { return r.nav_velocity_error_mps; });
+  field("pose_lost_s", [](auto& r) -> auto& { return r.pose_lost_s; });
+  for (std::size_t k = first_issue12_column; k < c.size(); ++k) c[k].optional = true;
   const auto map_column = [&c](std::string name, std::map<std::string, double> RunOutcome::*map,
                                std::string key) {
     c.push_back({std::move(name),

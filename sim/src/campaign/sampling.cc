@@ -129,6 +129,20 @@ MissionScenario SampleScenario(const MissionScenario& base, const CampaignSpec& 
   const double bearing_rad = Draw(rng, spec.target_bearing_rad.value_or(Range{}));
   const double apriori_error_rad =
       Draw(rng, {-spec.apriori_direction_error_rad, spec.apriori_direction_error_rad});
+  // The funnel family's gust, last: campaigns without it draw what they drew before. Without a
+  // gust nothing is drawn.
+  const LandingGustParams& mission_gust = base.sim.wind.landing_gust;
+  if (spec.landing_gust_peak_mps) {
+    in.gust_peak_mps = Draw(rng, *spec.landing_gust_peak_mps);
+    in.gust_duration_s = Draw(rng, spec.landing_gust_duration_s);
+    in.gust_delay_s = Draw(rng, spec.landing_gust_delay_s);
+    in.gust_direction_rad = Draw(rng, {-std::numbers::pi, std::numbers::pi});
+  } else {
+    in.gust_peak_mps = mission_gust.peak_speed_mps;
+    in.gust_duration_s = mission_gust.duration_s;
+    in.gust_delay_s = mission_gust.delay_s;
+    in.gust_direction_rad = mission_gust.direction_rad;
+  }
 
   MissionScenario s = base;
   s.name = base.name + "_run" + std::to_string(run_index);
@@ -137,6 +151,8 @@ MissionScenario SampleScenario(const MissionScenario& base, const CampaignSpec& 
   s.sim.wind.mean_speed_mps = in.wind_speed_mps;
   s.sim.wind.direction_rad = in.wind_direction_rad;
   s.sim.wind.turbulence = spec.turbulence;
+  s.sim.wind.landing_gust = {in.gust_peak_mps, in.gust_duration_s, in.gust_delay_s,
+                             in.gust_direction_rad};
   // Only the truth changes: the controller keeps its a-priori mass and adapts (the paper's point).
   s.sim.plant.mass_kg *= in.mass_scale;
   s.sim.plant.inertia_kgm2 *= in.inertia_scale;

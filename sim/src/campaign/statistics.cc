@@ -51,7 +51,7 @@ CampaignSummary Summarize(const std::vector<RunOutcome>& runs) {
   std::vector<double> errors;
   std::map<std::string, std::pair<double, int>> phase_sum;
   std::map<std::string, std::vector<std::pair<int, double>>> min_h, markers_out;
-  std::vector<std::pair<int, double>> altitudes;
+  std::vector<std::pair<int, double>> altitudes, nav_position, nav_velocity, pose_lost;
   for (const RunOutcome& r : runs) {
     if (r.success) ++s.successes;
     if (!r.cause.empty()) ++s.failure_causes[r.cause];
@@ -60,7 +60,14 @@ CampaignSummary Summarize(const std::vector<RunOutcome>& runs) {
     }
     for (const auto& [key, h] : r.min_h) min_h[key].emplace_back(r.index, h);
     for (const auto& [key, t] : r.markers_out_s) markers_out[key].emplace_back(r.index, t);
-    if (r.outcome != "error") altitudes.emplace_back(r.index, r.max_altitude_m);
+    if (r.outcome != "error") {
+      altitudes.emplace_back(r.index, r.max_altitude_m);
+      pose_lost.emplace_back(r.index, r.pose_lost_s);
+    }
+    if (!std::isnan(r.nav_position_error_m)) nav_position.emplace_back(r.index, r.nav_position_error_m);
+    if (!std::isnan(r.nav_velocity_error_mps)) {
+      nav_velocity.emplace_back(r.index, r.nav_velocity_error_mps);
+    }
     for (const auto& [phase, t] : r.phase_time_s) {
       phase_sum[phase].first += t;
       ++phase_sum[phase].second;
@@ -77,6 +84,9 @@ CampaignSummary Summarize(const std::vector<RunOutcome>& runs) {
   for (const auto& [key, values] : min_h) s.min_h[key] = TailOf(values, true);
   for (const auto& [key, values] : markers_out) s.markers_out_s[key] = TailOf(values, false);
   s.max_altitude_m = TailOf(altitudes, false);
+  s.nav_position_error_m = TailOf(nav_position, false);
+  s.nav_velocity_error_mps = TailOf(nav_velocity, false);
+  s.pose_lost_s = TailOf(pose_lost, false);
   return s;
 }
 

@@ -161,6 +161,7 @@ MissionFlight::MissionFlight(const MissionScenario& scenario,
       world_(scenario.sim.world),
       plant_(scenario.sim.plant, world_),
       wind_(SeededWind(scenario), plant_.dt_s()),
+      gust_(scenario.sim.wind.landing_gust),
       imu_(SeededImu(scenario), scenario.faults, DeriveSeed(scenario.seed, kImuFaultSeed)),
       pose_source_(MakePoseSource(scenario, world_)),
       camera_(dynamic_cast<CameraPoseSource*>(pose_source_.get())),
@@ -215,7 +216,7 @@ void MissionFlight::RecordPositionStep(const core::AutopilotOutput& out) {
                      ->Evaluate(command.site == core::LandingSite::kTarget ? row.p_T_D_true
                                                                            : row.p_W_D_true)
                      .h;
-  row.wind_speed_mps = wind_.velocity_W().norm();
+  row.wind_speed_mps = WindNow_W().norm();
   row.rotor_speed_radps = out.rotor_speed_radps;
 
   const double period_s = 1.0 / s_.autopilot.position_rate_hz;
@@ -240,12 +241,19 @@ void MissionFlight::RecordPositionStep(const core::AutopilotOutput& out) {
   result_->rows.push_back(row);
 }
 
+Eigen::Vector3d MissionFlight::WindNow_W() const {
+  const auto gust_W = gust_.VelocityAt(plant_.time_s());
+  return gust_W ? Eigen::Vector3d(wind_.velocity_W() + *gust_W) : wind_.velocity_W();
+}
+
 void MissionFlight::Advance(const core::AutopilotOutput& out) {
   const double t = plant_.time_s();
-  plant_.Step(out.rotor_speed_radps, wind_.Step());
+  const MissionPhase phase = autopilot_.mission_command().phase;
+  if (phase == MissionPhase::kLanding) gust_.Arm(t);
+  wind_.Step();
+  plant_.Step(out.rotor_speed_radps, WindNow_W());
   result_->max_altitude_m = std::max(result_->max_altitude_m, -plant_.state().p_W_D.z());
 
-  const MissionPhase phase = autopilot_.mission_command().phase;
   if (phase == MissionPhase::kLanded && !motors_off_s_) motors_off_s_ = t;
   // The landing's touchdown is the first contact once the mission descends to it (a take-off
   // can bounce on the base too).
@@ -253,8 +261,24 @@ void MissionFlight::Advance(const core::AutopilotOutput& out) {
                        phase == MissionPhase::kLanded;
   if (landing && !result_->touchdown && plant_.contact().touchdown_count() > touchdowns_before_) {
     result_->touchdown = plant_.contact().last_touchdown();
+    RecordNavigatorErrorAtTouchdown();
   }
   if (!landing) touchdowns_before_ = plant_.contact().touchdown_count();
+}
+
+void MissionFlight::RecordNavigatorErrorAtTouchdown() {
+  const bool on_target = autopilot_.mission().site() == core::LandingSite::kTarget;
+  const core::RobotFrame frame = on_target ? core::RobotFrame::kTarget : core::RobotFrame::kBase;
+  const core::RelativeNavigator& navigator = autopilot_.navigator();
+  const auto estimate = navigator.Frame(frame);
+  if (!estimate) return;
+  const PlantState& truth = plant_.state();
+  const Eigen::Matrix3d R_F_W =
+      on_target ? Eigen::Matrix3d(world_.R_W_T().transpose()) : Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d p_F_D_true = on_target ? world_.ToTarget(truth.p_W_D) : truth.p_W_D;
+  result_->touchdown_nav_position_error_m = (estimate->pose.p_F_D() - p_F_D_true).norm();
+  result_->touchdown_nav_velocity_error_mps =
+      (navigator.StateIn(frame).v_i - R_F_W * truth.v_W).norm();
 }
 
 bool MissionFlight::Ended() {

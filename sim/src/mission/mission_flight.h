@@ -53,11 +53,17 @@ class MissionFlight {
   void Summarize();
 
  private:
+  // The navigator's error at the landing's touchdown against the truth (MissionResult).
+  void RecordNavigatorErrorAtTouchdown();
+  // The air's velocity in W now: the turbulent wind, plus the landing gust while it blows.
+  Eigen::Vector3d WindNow_W() const;
+
   const MissionScenario& s_;
   MissionResult* result_;
   World world_;
   QuadrotorPlant plant_;
   DrydenWind wind_;
+  LandingGust gust_;
   FaultyImu imu_;
   std::unique_ptr<RelativePoseSource> pose_source_;
   CameraPoseSource* camera_ = nullptr;       // pose_source_ or the source inside it

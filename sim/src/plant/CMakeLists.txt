@@ -6,6 +6,7 @@ target_sources(cbfnav_sim PRIVATE
   quadrotor_plant.cc
   denormals.cc
   dryden_wind.cc
+  landing_gust.cc
   imu_sensor.cc
   ideal_pose_sensor.cc
   yaml_fields.cc

@@ -17,6 +17,8 @@ constexpr double kMaxAltitude_m = 1000.0 / kFeetPerMeter;  // and its 1000 ft ce
 }  // namespace
 
 std::string WindParams::Validate() const {
+  const std::string gust = landing_gust.Validate();
+  if (!gust.empty()) return "landing_gust." + gust;
   return core::ParamCheck()
       .InRange("mean_speed_mps", mean_speed_mps, 0.0, 50.0)
       .InRange("direction_rad", direction_rad, -8.0, 8.0)

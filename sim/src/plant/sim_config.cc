@@ -59,6 +59,15 @@ void ReadWorld(YamlFields f, WorldParams* p) {
   f.Check(p->Validate());
 }
 
+void ReadLandingGust(YamlFields f, LandingGustParams* p) {
+  f.Number("peak_speed_mps", &p->peak_speed_mps);
+  f.Number("duration_s", &p->duration_s);
+  f.Number("delay_s", &p->delay_s);
+  f.Degrees("direction_deg", &p->direction_rad, -360.0, 360.0);
+  f.RejectUnknownKeys();
+  f.Check(p->Validate());
+}
+
 void ReadWind(YamlFields f, WindParams* p) {
   f.Number("mean_speed_mps", &p->mean_speed_mps);
   f.Degrees("direction_deg", &p->direction_rad, -360.0, 360.0);
@@ -68,6 +77,7 @@ void ReadWind(YamlFields f, WindParams* p) {
   f.Number("min_airspeed_mps", &p->min_airspeed_mps);
   f.Number("sample_rate_hz", &p->sample_rate_hz);
   f.Seed("seed", &p->seed);
+  ReadLandingGust(f.Map("landing_gust"), &p->landing_gust);
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }

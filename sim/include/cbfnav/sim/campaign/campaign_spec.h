@@ -48,6 +48,12 @@ struct CampaignSpec {
   /// +-this (SampleScenario).
   double apriori_direction_error_rad = 0.0;
   double target_yaw_offset_rad = 0.0;  ///< target heading: uniform in +-this
+  /// The funnel family: a discrete gust during the landing (LandingGustParams) with its peak
+  /// speed from this range, toward any horizontal direction; unset: none. Its duration, and its
+  /// onset after the landing phase starts, from the two ranges below.
+  std::optional<Range> landing_gust_peak_mps;
+  Range landing_gust_duration_s{1.0, 1.0};
+  Range landing_gust_delay_s{0.0, 0.0};
   double start_offset_m = 0.0;       ///< start on the base: a uniform disc of this radius, in W
   double max_time_s = 120.0;         ///< the time limit; a run still flying then times out
   double landing_tolerance_m = 0.02; ///< a landing farther than this from T's origin fails

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -37,6 +38,11 @@ struct SampledInputs {
   double target_distance_m = 0.0;
   double target_bearing_rad = 0.0;
   double apriori_direction_rad = 0.0;
+  // The funnel family's landing gust (LandingGustParams); peak 0: none (older files too).
+  double gust_peak_mps = 0.0;
+  double gust_duration_s = 1.0;
+  double gust_delay_s = 0.0;
+  double gust_direction_rad = 0.0;
 
   bool operator==(const SampledInputs&) const = default;
 };
@@ -61,6 +67,10 @@ struct RunOutcome {
                                    ///< landing_error, error
   std::string error;               ///< what the simulation threw (cause "error"), else empty
   double landing_error_m = 0.0, touchdown_speed_mps = 0.0, mission_time_s = 0.0;
+  /// MissionResult::touchdown_nav_position_error_m, ..._velocity_error_mps (NaN: none).
+  double nav_position_error_m = std::numeric_limits<double>::quiet_NaN();
+  double nav_velocity_error_mps = std::numeric_limits<double>::quiet_NaN();
+  double pose_lost_s = 0.0;        ///< MissionResult::pose_lost_s summed over the phases
   std::map<std::string, double> min_h;     ///< "h_v_takeoff", "h_d_landing", ... (true state)
   std::map<std::string, double> phase_time_s;
   /// Time the markers were out of the real image, s: "base_takeoff", "base_ascending",

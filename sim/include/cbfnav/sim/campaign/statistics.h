@@ -41,6 +41,9 @@ struct CampaignSummary {
   std::map<std::string, Tail> min_h;          ///< true barrier minima, per "h_v_takeoff" etc.
   std::map<std::string, Tail> markers_out_s;  ///< per "base_ascending" etc. (RunOutcome)
   Tail max_altitude_m;
+  /// The navigator's error at touchdown (runs that touched down on a site it had seen), and the
+  /// time flown without a fresh pose (every run that flew).
+  Tail nav_position_error_m, nav_velocity_error_mps, pose_lost_s;
   std::map<std::string, double> mean_phase_time_s;  ///< over the runs that entered the phase
   std::map<std::string, int> failure_causes;
 };

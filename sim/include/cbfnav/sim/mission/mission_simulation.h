@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -107,6 +108,11 @@ struct MissionResult {
   /// return to the base), m.
   double landing_error_m = 0.0;
   double touchdown_speed_mps = 0.0;
+  /// The navigator's error at touchdown, in the frame of the site landed on (T, or W after a
+  /// return to the base): |p_F^D estimated - true|, m, and |v_F estimated - true|, m/s. NaN
+  /// without a touchdown, or when the navigator had never seen that site.
+  double touchdown_nav_position_error_m = std::numeric_limits<double>::quiet_NaN();
+  double touchdown_nav_velocity_error_mps = std::numeric_limits<double>::quiet_NaN();
   double mission_time_s = 0.0;  ///< until motors off (or the end of the run)
   std::vector<core::PhaseSwitch> switches;
   int switches_dropped = 0;  ///< switches beyond the mission's log capacity

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "cbfnav/sim/wind/landing_gust.h"
+
 namespace cbfnav::sim {
 
 /// Mean wind plus Dryden turbulence (MIL-F-8785C, low-altitude model).
@@ -29,6 +31,8 @@ struct WindParams {
   /// tenth of drawing noise at the plant's 1 kHz.
   double sample_rate_hz = 100.0;
   std::uint64_t seed = 1;
+  /// A discrete gust during the landing, beside the turbulence (off by default).
+  LandingGustParams landing_gust;
 
   std::string Validate() const;
 };
