@@ -686,5 +686,55 @@ TEST(FarTargetTest, TheKeysAreCheckedTogether) {
             "accepted");
 }
 
+TEST(FunnelFamilyTest, TheFileSamplesAGustDuringTheLandingWithinItsRanges) {
+  const CampaignConfig c = LoadCampaignConfig(kConfigs + "campaign_funnel.yaml");
+  ASSERT_TRUE(c.spec.landing_gust_peak_mps.has_value());
+  EXPECT_EQ(c.spec.target_offset_m, 0.25);
+  double lowest = 1e9, highest = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    SampledInputs in;
+    const MissionScenario s = SampleScenario(c.base, c.spec, i, &in);
+    EXPECT_GE(in.gust_peak_mps, 2.0);
+    EXPECT_LE(in.gust_peak_mps, 5.0);
+    EXPECT_GE(in.gust_duration_s, 0.5);
+    EXPECT_LE(in.gust_duration_s, 2.0);
+    EXPECT_GE(in.gust_delay_s, 0.0);
+    EXPECT_LE(in.gust_delay_s, 2.0);
+    EXPECT_LE(std::abs(in.gust_direction_rad), std::numbers::pi);
+    EXPECT_LE(in.target_offset_W_m.norm(), 0.25);
+    // What was drawn is what flies.
+    EXPECT_EQ(s.sim.wind.landing_gust.peak_speed_mps, in.gust_peak_mps);
+    EXPECT_EQ(s.sim.wind.landing_gust.duration_s, in.gust_duration_s);
+    EXPECT_EQ(s.sim.wind.landing_gust.delay_s, in.gust_delay_s);
+    EXPECT_EQ(s.sim.wind.landing_gust.direction_rad, in.gust_direction_rad);
+    lowest = std::min(lowest, in.gust_peak_mps);
+    highest = std::max(highest, in.gust_peak_mps);
+  }
+  EXPECT_LT(lowest, 2.2);  // the range is covered, not one value
+  EXPECT_GT(highest, 4.8);
+}
+
+TEST(FunnelFamilyTest, AddingTheGustKeepsEveryOtherInputAndWithoutItNoneFlies) {
+  const CampaignConfig c = Nominal();
+  CampaignSpec gusty = c.spec;
+  gusty.landing_gust_peak_mps = Range{2.0, 5.0};
+  gusty.landing_gust_delay_s = Range{0.0, 2.0};
+  for (int i = 0; i < 20; ++i) {
+    SampledInputs a, b;
+    SampleScenario(c.base, gusty, i, &a);
+    const MissionScenario calm = SampleScenario(c.base, c.spec, i, &b);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.wind_speed_mps, b.wind_speed_mps);
+    EXPECT_EQ(a.target_offset_W_m, b.target_offset_W_m);
+    EXPECT_EQ(a.apriori_direction_rad, b.apriori_direction_rad);
+    EXPECT_GT(a.gust_peak_mps, 0.0);
+    EXPECT_EQ(b.gust_peak_mps, 0.0);
+    EXPECT_FALSE(calm.sim.wind.landing_gust.enabled());
+  }
+  gusty.landing_gust_duration_s = Range{0.0, 1.0};
+  EXPECT_NE(gusty.Validate().find("landing_gust_duration_s = [0, 1]"), std::string::npos)
+      << gusty.Validate();
+}
+
 }  // namespace
 }  // namespace cbfnav::sim
