@@ -1,10 +1,12 @@
 # The funnel family of issue 12: the nominal envelope (campaign_nominal.yaml's wind, mass,
 # inertia, drag and calibrated camera) with the two things that test the landing's DCBF funnel:
 # the target up to 25 cm from where the mission expects it (the approach must find and centre
-# it), and a discrete 1-cosine gust of 2-5 m/s from any direction that hits 0-2 s into the
-# landing phase, when the drone is inside the funnel and the target's marker fills the image:
-# pushed sideways, it must stay over the platform and keep the marker in view
-# (docs/montecarlo.md, "The funnel family").
+# it), and a discrete 1-cosine gust of 3-7 m/s over 1-3 s from any direction that hits 6-12 s
+# into the landing phase (which lasts about 13 s), near the funnel's narrow bottom where the
+# target's marker fills the image: pushed sideways, the drone must stay over the platform and
+# keep the marker in view (docs/montecarlo.md, "The funnel family"). Gusts early in the landing
+# (0-2 s, 2-5 m/s) were tried first and changed nothing measurable: high in the funnel there is
+# room.
 mission: setting1.yaml               # relative to this file's folder
 sensing: ideal
 
@@ -28,9 +30,9 @@ campaign:
   target_offset_m: 0.25              # the target anywhere within 25 cm of setting 1's p_W^T1
   target_yaw_offset_deg: 10
   start_offset_m: 0.05
-  landing_gust_peak_mps: [2.0, 5.0]  # on top of the mean wind and the turbulence
-  landing_gust_duration_s: [0.5, 2.0]
-  landing_gust_delay_s: [0.0, 2.0]   # after the landing phase starts
+  landing_gust_peak_mps: [3.0, 7.0]  # on top of the mean wind and the turbulence
+  landing_gust_duration_s: [1.0, 3.0]
+  landing_gust_delay_s: [6.0, 12.0]  # after the landing phase starts
   max_time_s: 120
   landing_tolerance_m: 0.02
   barrier_margin: 0.05

@@ -694,12 +694,12 @@ TEST(FunnelFamilyTest, TheFileSamplesAGustDuringTheLandingWithinItsRanges) {
   for (int i = 0; i < 200; ++i) {
     SampledInputs in;
     const MissionScenario s = SampleScenario(c.base, c.spec, i, &in);
-    EXPECT_GE(in.gust_peak_mps, 2.0);
-    EXPECT_LE(in.gust_peak_mps, 5.0);
-    EXPECT_GE(in.gust_duration_s, 0.5);
-    EXPECT_LE(in.gust_duration_s, 2.0);
-    EXPECT_GE(in.gust_delay_s, 0.0);
-    EXPECT_LE(in.gust_delay_s, 2.0);
+    EXPECT_GE(in.gust_peak_mps, 3.0);
+    EXPECT_LE(in.gust_peak_mps, 7.0);
+    EXPECT_GE(in.gust_duration_s, 1.0);
+    EXPECT_LE(in.gust_duration_s, 3.0);
+    EXPECT_GE(in.gust_delay_s, 6.0);
+    EXPECT_LE(in.gust_delay_s, 12.0);
     EXPECT_LE(std::abs(in.gust_direction_rad), std::numbers::pi);
     EXPECT_LE(in.target_offset_W_m.norm(), 0.25);
     // What was drawn is what flies.
@@ -710,8 +710,8 @@ TEST(FunnelFamilyTest, TheFileSamplesAGustDuringTheLandingWithinItsRanges) {
     lowest = std::min(lowest, in.gust_peak_mps);
     highest = std::max(highest, in.gust_peak_mps);
   }
-  EXPECT_LT(lowest, 2.2);  // the range is covered, not one value
-  EXPECT_GT(highest, 4.8);
+  EXPECT_LT(lowest, 3.2);  // the range is covered, not one value
+  EXPECT_GT(highest, 6.8);
 }
 
 TEST(FunnelFamilyTest, AddingTheGustKeepsEveryOtherInputAndWithoutItNoneFlies) {
