@@ -4,6 +4,7 @@ project(cbfnav VERSION 0.1.0 LANGUAGES CXX)
 # A CBF-adaptive architecture for visual UAV navigation between two ground robots
 # (Sankaranarayanan et al., ICRA 2024). Modules, in dependency order:
 #   frames (the shared types; Eigen) <- every module;
+#   config (the one config reader; yaml-cpp) <- core, estimation, sim, apps;
 #   solvers (Eigen, Ipopt, NLopt) <- core (barriers, filters, controllers, mission)
 #   <- estimation (OpenCV ArUco, Ceres) and sim (plant, wind, sensors, camera) <- apps;
 #   mavlink (the MAVLink v2 codec, links and PX4's conventions; Eigen only) <- apps
@@ -47,6 +48,7 @@ include(CbfnavDependencies)
 include(CbfnavHelpers)
 
 add_subdirectory(frames)
+add_subdirectory(config)
 add_subdirectory(solvers)
 add_subdirectory(core)
 add_subdirectory(estimation)

@@ -1,7 +1,7 @@
 # `cmake --install` (issue 11): the libraries and their headers (cbfnav_add_library), the apps
 # (cbfnav_install_app), the plot scripts and default configs under share/cbfnav, and a package
-# config so that find_package(cbfnav CONFIG REQUIRED) gives cbfnav::frames, cbfnav::solvers, cbfnav::core,
-# cbfnav::estimation and cbfnav::sim with their dependencies found.
+# config so that find_package(cbfnav CONFIG REQUIRED) gives cbfnav::frames, cbfnav::config,
+# cbfnav::solvers, cbfnav::core, cbfnav::estimation and cbfnav::sim with their dependencies found.
 include(CMakePackageConfigHelpers)
 
 set(CBFNAV_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/cbfnav)

@@ -15,6 +15,5 @@ cbfnav_add_library(estimation
     src/pnp_initializer.cc
     src/reprojection_refiner.cc
     src/tracking_localizer.cc
-    src/yaml_checks.cc
-  PUBLIC_LIBS cbfnav::frames Eigen3::Eigen opencv_core
-  PRIVATE_LIBS Ceres::ceres ${OpenCV_LIBS} yaml-cpp)
+  PUBLIC_LIBS cbfnav::frames cbfnav::config Eigen3::Eigen opencv_core
+  PRIVATE_LIBS Ceres::ceres ${OpenCV_LIBS})

@@ -14,5 +14,5 @@ cbfnav_add_library(solvers
     src/ipopt_qp_solver.cc
     src/ipopt_qp_tnlp.cc
     src/nlopt_qp_solver.cc
-  PUBLIC_LIBS Eigen3::Eigen
+  PUBLIC_LIBS cbfnav::frames Eigen3::Eigen
   PRIVATE_LIBS PkgConfig::IPOPT NLopt::nlopt)

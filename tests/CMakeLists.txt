@@ -1,5 +1,5 @@
 # Tests mirror the modules: tests/<module>/ holds the tests of <module>/.
-set(test_modules solvers core estimation sim mavlink apps install slurm)
+set(test_modules config solvers core estimation sim mavlink apps install slurm)
 if(CBFNAV_SANITIZE)
   # Under AddressSanitizer, the tests of the solvers, core, estimation and the MAVLink codec;
   # the simulator's are flights and campaigns (the Release suite flies them, ThreadSanitizer

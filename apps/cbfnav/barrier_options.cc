@@ -5,7 +5,7 @@
 namespace cbfnav::app {
 namespace {
 
-void SetBarrier(const std::string& name, std::string* barrier, core::ParameterMap* params) {
+void SetBarrier(const std::string& name, std::string* barrier, config::ParameterMap* params) {
   if (name.empty() || name == *barrier) return;
   *barrier = name;
   params->clear();

@@ -6,7 +6,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
-#include "cbfnav/solvers/format_number.h"
+#include "cbfnav/frames/format.h"
 #include "ipopt_qp_tnlp.h"
 #include "option_reader.h"
 

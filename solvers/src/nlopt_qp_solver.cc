@@ -8,7 +8,7 @@
 
 #include <nlopt.hpp>
 
-#include "cbfnav/solvers/format_number.h"
+#include "cbfnav/frames/format.h"
 #include "option_reader.h"
 #include "qp_feasibility.h"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cbfnav/solvers/format_number.h"
+#include "cbfnav/frames/format.h"
 
 namespace cbfnav::solvers::internal {
 namespace {

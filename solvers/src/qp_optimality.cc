@@ -4,7 +4,7 @@
 
 #include <Eigen/QR>
 
-#include "cbfnav/solvers/format_number.h"
+#include "cbfnav/frames/format.h"
 
 namespace cbfnav::solvers::internal {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "cbfnav/solvers/format_number.h"
+#include "cbfnav/frames/format.h"
 #include "cycle_clock.h"
 #include "qp_feasibility.h"
 #include "qp_optimality.h"

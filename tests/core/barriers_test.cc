@@ -251,7 +251,7 @@ TEST(BarrierRegistry, RegistersAProgramsOwnBarrierOnceByItsName) {
     double depth_m_;
   };
   // WHEN it is registered with a factory that reads its parameter
-  RegisterBarrier("plane", [](ParameterReader& reader) {
+  RegisterBarrier("plane", [](config::ParameterReader& reader) {
     double depth_m = 1.0;
     reader.Scalar("depth_m", &depth_m, 0.0, 10.0);
     reader.RejectUnknownKeys();
@@ -262,7 +262,7 @@ TEST(BarrierRegistry, RegistersAProgramsOwnBarrierOnceByItsName) {
   EXPECT_EQ(MakeBarrier("plane", {{"depth_m", {2.0}}})->Evaluate({0.0, 0.0, 3.0}).h, 1.0);
   EXPECT_THROW(MakeBarrier("plane", {{"depth_m", {-1.0}}}), std::invalid_argument);
   // and a name cannot be taken twice, nor a table's name, nor an empty one
-  const auto make = [](ParameterReader&) { return std::make_unique<Plane>(1.0); };
+  const auto make = [](config::ParameterReader&) { return std::make_unique<Plane>(1.0); };
   EXPECT_THROW(RegisterBarrier("plane", make), std::invalid_argument);
   EXPECT_THROW(RegisterBarrier("descending", make), std::invalid_argument);
   EXPECT_THROW(RegisterBarrier("", make), std::invalid_argument);

@@ -10,14 +10,16 @@ set(fuzz_libs_fuzz_mavlink_decoder cbfnav::mavlink)
 # libFuzzer's coverage only in the readers (and what validates their results): instrumenting whole
 # libraries would slow every other test of the sanitizer build that shares these objects.
 if(CBFNAV_FUZZ)
-  foreach(source plant/yaml_fields.cc plant/sim_config.cc mission/mission_config.cc
+  foreach(source plant/sim_config.cc mission/mission_config.cc
                  campaign/campaign_config.cc campaign/campaign_spec.cc
-                 faults/fault_spec.cc)
+                 faults/fault_config.cc faults/fault_spec.cc)
     if(EXISTS ${PROJECT_SOURCE_DIR}/sim/src/${source})
       set_source_files_properties(${PROJECT_SOURCE_DIR}/sim/src/${source} TARGET_DIRECTORY cbfnav_sim
                                   PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
     endif()
   endforeach()
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/config/src/yaml_fields.cc
+    TARGET_DIRECTORY cbfnav_config PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/apps/cbfnav_qp/qp_json.cc
     TARGET_DIRECTORY cbfnav_qp_json PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/solvers/src/qp_feasibility.cc

@@ -57,14 +57,14 @@ class CountingFunnel final : public core::BarrierFunction {
 
 // The test's barriers, registered once for the whole program (no test's own static state).
 const bool kRegistered = [] {
-  core::RegisterBarrier("test_counting_cone", [](core::ParameterReader& reader) {
+  core::RegisterBarrier("test_counting_cone", [](config::ParameterReader& reader) {
     core::VisualLockingCbfParams p;  // the paper's cone, as setting1.yaml gives it
     reader.Vector3("p_D_C", &p.p_D_C);
     reader.Scalar("theta_f_rad", &p.theta_f_rad, 1e-3, 3.0);
     reader.RejectUnknownKeys();
     return std::make_unique<CountingCone>(p);
   });
-  core::RegisterBarrier("test_counting_funnel", [](core::ParameterReader& reader) {
+  core::RegisterBarrier("test_counting_funnel", [](config::ParameterReader& reader) {
     reader.RejectUnknownKeys();
     return std::make_unique<CountingFunnel>();
   });

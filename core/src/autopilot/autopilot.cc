@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::core {
 namespace {
@@ -28,7 +28,7 @@ RobotFrame FrameOf(VelocityFrame frame) {
 }  // namespace
 
 std::string AutopilotParams::Validate() const {
-  return ParamCheck()
+  return config::ParamCheck()
       .InRange("position_rate_hz", position_rate_hz, 1.0, 1e4)
       .InRange("body_frame_time_constant_s", body_frame_time_constant_s, 0.0, 60.0)
       .Positive("max_yaw_rate_radps", max_yaw_rate_radps)

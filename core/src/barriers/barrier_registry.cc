@@ -11,7 +11,7 @@
 namespace cbfnav::core {
 namespace {
 
-std::unique_ptr<BarrierFunction> MakeVisualLocking(ParameterReader& reader) {
+std::unique_ptr<BarrierFunction> MakeVisualLocking(config::ParameterReader& reader) {
   VisualLockingCbfParams p;
   reader.Vector3("p_D_C", &p.p_D_C);
   reader.Scalar("theta_f_rad", &p.theta_f_rad, 1e-6, std::numbers::pi - 1e-6);
@@ -20,7 +20,7 @@ std::unique_ptr<BarrierFunction> MakeVisualLocking(ParameterReader& reader) {
   return std::make_unique<VisualLockingCbf>(p);
 }
 
-std::unique_ptr<BarrierFunction> MakeDescending(ParameterReader& reader) {
+std::unique_ptr<BarrierFunction> MakeDescending(config::ParameterReader& reader) {
   DescendingCbfParams p;
   reader.Scalar("K1", &p.K1, 0.0, 1e12);
   reader.Scalar("K2", &p.K2, 0.0, 1e6);
@@ -31,7 +31,7 @@ std::unique_ptr<BarrierFunction> MakeDescending(ParameterReader& reader) {
 
 struct BarrierEntry {
   std::string_view name;
-  std::unique_ptr<BarrierFunction> (*make)(ParameterReader&);
+  std::unique_ptr<BarrierFunction> (*make)(config::ParameterReader&);
 };
 
 // The one table of barrier functions: a new barrier is one file and one line here.
@@ -86,9 +86,10 @@ std::vector<std::string> KnownBarrierNames() {
   return names;
 }
 
-std::unique_ptr<BarrierFunction> MakeBarrier(std::string_view name, const ParameterMap& params) {
+std::unique_ptr<BarrierFunction> MakeBarrier(std::string_view name,
+                                             const config::ParameterMap& params) {
   if (const BarrierFactory factory = FindFactory(name)) {
-    ParameterReader reader("barrier '" + std::string(name) + "'", params);
+    config::ParameterReader reader("barrier '" + std::string(name) + "'", params);
     std::unique_ptr<BarrierFunction> barrier = factory(reader);
     if (barrier == nullptr) {
       throw std::invalid_argument("barrier '" + std::string(name) + "': its factory made none");

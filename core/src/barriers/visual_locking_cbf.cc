@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cbfnav/core/common/text.h"
+#include "cbfnav/frames/format.h"
 
 namespace cbfnav::core {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 #include "cbfnav/core/control/vehicle_state.h"
 
 namespace cbfnav::core {
@@ -20,7 +20,7 @@ AdaptiveVelocityParams AdaptiveVelocityParams::Tuned() {
 }
 
 std::string AdaptiveVelocityParams::Validate() const {
-  return ParamCheck()
+  return config::ParamCheck()
       .Positive("K_v_Ns_per_m", K_v_Ns_per_m)
       .NonNegative("eta_kappa_per_s", eta_kappa_per_s)
       .NonNegative("eta_m_per_s", eta_m_per_s)

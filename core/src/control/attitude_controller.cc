@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::core {
 namespace {
@@ -37,7 +37,7 @@ AttitudeParams AttitudeParams::Tuned() {
 }
 
 std::string AttitudeParams::Validate() const {
-  return ParamCheck()
+  return config::ParamCheck()
       .Positive("K_p_Nm_per_rad", K_p_Nm_per_rad)
       .NonNegative("K_d_Nms_per_rad", K_d_Nms_per_rad)
       .NonNegative("K_i_Nm_per_rad_s", K_i_Nm_per_rad_s)

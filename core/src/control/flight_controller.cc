@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "cbfnav/core/common/text.h"
+#include "cbfnav/frames/format.h"
 
 namespace cbfnav::core {
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/LU>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::core {
 namespace {
@@ -29,7 +29,7 @@ Eigen::Matrix4d QuadXAllocation(double arm_m, double torque_per_thrust_m) {
 }
 
 std::string QuadXMixerParams::Validate() const {
-  return ParamCheck()
+  return config::ParamCheck()
       .Positive("arm_m", arm_m)
       .Positive("thrust_coefficient_N_per_radps2", thrust_coefficient_N_per_radps2)
       .Positive("torque_coefficient_Nm_per_radps2", torque_coefficient_Nm_per_radps2)

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <exception>
 
-#include "cbfnav/core/common/text.h"
+#include "cbfnav/frames/format.h"
 #include "cbfnav/solvers/qp_arithmetic.h"
 
 namespace cbfnav::core {

@@ -8,7 +8,7 @@
 namespace cbfnav::core {
 
 std::unique_ptr<BarrierFunction> MakeAscendingBarrier(const MissionParams& params) {
-  ParameterMap barrier_params = params.ascending_barrier_params;
+  config::ParameterMap barrier_params = params.ascending_barrier_params;
   if (params.ascending_barrier == "visual_locking") {
     // One cone for the barrier, the reachability check and the switching guard.
     for (const char* key : {"p_D_C", "theta_f_rad"}) {

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 #include "cbfnav/core/mission/mission_barriers.h"
 
 namespace cbfnav::core {
@@ -21,7 +21,7 @@ std::string BarrierError(const char* key, const std::string& name,
 }
 
 std::string ValidateNumbers(const MissionParams& p) {
-  return ParamCheck()
+  return config::ParamCheck()
       .Finite("u_D_apriori", p.u_D_apriori)
       .Require(p.u_D_apriori.head<2>().norm() > 0.0, "u_D_apriori with a horizontal component")
       .Positive("K_nominal", p.K_nominal)

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::core {
 
 std::string RobustMarginParams::Validate() const {
-  return ParamCheck()
+  return config::ParamCheck()
       .InRange("window_s", window_s, 0.0, 2.5)
       .InRange("tilt_floor_rad", tilt_floor_rad, 0.0, 0.5)
       .InRange("tracking_error_floor_mps", tracking_error_floor_mps, 0.0, 1.0)

@@ -5,14 +5,14 @@
 
 #include <Eigen/Cholesky>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 #include "cbfnav/core/control/vehicle_state.h"
 #include "cbfnav/core/navigation/relative_navigator.h"
 
 namespace cbfnav::core {
 
 std::string InertialFilterParams::Validate() const {
-  return ParamCheck()
+  return config::ParamCheck()
       .InRange("accel_noise_density", accel_noise_density, 1e-6, 10.0)
       .InRange("accel_bias_random_walk", accel_bias_random_walk, 0.0, 10.0)
       .InRange("heading_random_walk", heading_random_walk, 0.0, 1.0)

@@ -7,7 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::core {
 namespace {
@@ -32,7 +32,7 @@ Eigen::Matrix3d YawRotation(double yaw_rad) {
 
 std::string RelativeNavigatorParams::Validate() const {
   if (std::string why = filter.Validate(); !why.empty()) return "filter." + why;
-  return ParamCheck()
+  return config::ParamCheck()
       .InRange("innovation_gate_nis", innovation_gate_nis, 0.0, 1e6)
       .InRange("attitude_sigma_rad", attitude_sigma_rad, 0.0, 0.5)
       .InRange("min_position_sigma_m", min_position_sigma_m, 1e-5, 1.0)

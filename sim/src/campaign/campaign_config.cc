@@ -2,29 +2,28 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 
 #include "cbfnav/sim/mission/mission_config.h"
-#include "../plant/yaml_fields.h"
+#include "cbfnav/config/yaml_fields.h"
 
 namespace cbfnav::sim {
 namespace {
 
-void ReadRange(YamlFields& f, const char* key, Range* r) {
+void ReadRange(config::YamlFields& f, const char* key, Range* r) {
   Eigen::Vector2d v(r->min, r->max);
   f.Vector(key, v);
   *r = {v.x(), v.y()};
 }
 
-void ReadRangeDegrees(YamlFields& f, const char* key, Range* r) {
+void ReadRangeDegrees(config::YamlFields& f, const char* key, Range* r) {
   Eigen::Vector2d v(r->min, r->max);
   f.VectorDegrees(key, v);
   *r = {v.x(), v.y()};
 }
 
 // An absent key leaves the range unset (the mission's value).
-void ReadOptionalRange(YamlFields& f, const YAML::Node& section, const char* key,
+void ReadOptionalRange(config::YamlFields& f, const YAML::Node& section, const char* key,
                        std::optional<Range>* r, bool degrees = false) {
   // An absent section is an invalid node, whose IsMap() throws: test it first.
   if (!section || !section.IsMap() || !section[key]) return;
@@ -36,20 +35,13 @@ void ReadOptionalRange(YamlFields& f, const YAML::Node& section, const char* key
 }  // namespace
 
 CampaignConfig LoadCampaignConfig(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw std::invalid_argument(path + ": cannot open the campaign file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(path + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = config::ParseYaml(config::ReadTextFile(path, "the campaign file"), path);
   if (root.IsMap() && root["mission"] && !root["mission"].IsScalar()) {
     throw std::invalid_argument(path + ": mission: expected the path of a mission file (a "
                                 "campaign file names its mission; docs/montecarlo.md)");
   }
   CampaignConfig config;
-  YamlFields top(root, "", path);
+  config::YamlFields top(root, "", path);
   std::string mission;
   top.String("mission", &mission);
   if (mission.empty()) throw std::invalid_argument(path + ": mission: expected a mission file");
@@ -64,7 +56,7 @@ CampaignConfig LoadCampaignConfig(const std::string& path) {
   config.base.sensing = sensing == "camera" ? Sensing::kCamera : Sensing::kIdeal;
 
   CampaignSpec& spec = config.spec;
-  YamlFields f = top.Map("campaign");
+  config::YamlFields f = top.Map("campaign");
   double runs = spec.runs;
   f.Number("runs", &runs);
   if (runs != std::floor(runs) || runs < 1 || runs > 1e7) {

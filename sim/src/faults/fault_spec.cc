@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::sim {
 namespace {
@@ -12,13 +12,14 @@ namespace {
 // propagate a pose from its stamp, and the camera's own latency comes on top.
 constexpr double kMaxLateDelay_s = 0.4;
 
-void CheckTimes(core::ParamCheck* check, const std::string& key, const std::vector<double>& times) {
+void CheckTimes(config::ParamCheck* check, const std::string& key,
+                const std::vector<double>& times) {
   for (std::size_t i = 0; i < times.size(); ++i) {
     check->InRange(key + "[" + std::to_string(i) + "]", times[i], 0.0, 36000.0);
   }
 }
 
-void CheckWindows(core::ParamCheck* check, const std::string& key,
+void CheckWindows(config::ParamCheck* check, const std::string& key,
                   const std::vector<TimeWindow>& windows) {
   for (std::size_t i = 0; i < windows.size(); ++i) {
     const std::string item = key + "[" + std::to_string(i) + "].";
@@ -44,7 +45,7 @@ bool FaultSpec::AnyBackendFault() const {
 }
 
 std::string FaultSpec::Validate() const {
-  core::ParamCheck check;
+  config::ParamCheck check;
   check.InRange("frame_drop_probability", frame_drop_probability, 0.0, 1.0)
       .InRange("dropout_burst_rate_per_s", dropout_burst_rate_per_s, 0.0, 10.0)
       .InRange("dropout_burst_duration_s", dropout_burst_duration_s, 1e-3, 60.0)

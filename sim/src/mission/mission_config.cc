@@ -1,15 +1,13 @@
 #include "cbfnav/sim/mission/mission_config.h"
 
 #include <filesystem>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
 #include "cbfnav/estimation/camera_model.h"
 #include "cbfnav/estimation/marker_layout.h"
 #include "../faults/fault_config.h"
-#include "../plant/yaml_fields.h"
+#include "cbfnav/config/yaml_fields.h"
 
 namespace cbfnav::sim {
 namespace {
@@ -21,7 +19,7 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
   return p.is_absolute() ? path : (std::filesystem::path(base_dir) / p).lexically_normal().string();
 }
 
-void ReadMission(YamlFields f, core::MissionParams* p) {
+void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.String("ascending_barrier", &p->ascending_barrier);
   f.Parameters("ascending_barrier_params", &p->ascending_barrier_params);
   f.String("descending_barrier", &p->descending_barrier);
@@ -61,7 +59,7 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("climb_after_s", &p->climb_after_s);
   f.Number("failsafe_after_s", &p->failsafe_after_s);
   f.Number("landing_loss_abort_s", &p->landing_loss_abort_s);
-  YamlFields robust = f.Map("robust_margin");
+  config::YamlFields robust = f.Map("robust_margin");
   robust.Bool("enabled", &p->robust_margin.enabled);
   robust.Number("window_s", &p->robust_margin.window_s);
   robust.Degrees("tilt_floor_deg", &p->robust_margin.tilt_floor_rad, 0.0, 28.0);
@@ -72,12 +70,12 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Check(p->Validate());
 }
 
-void ReadController(YamlFields f, core::FlightControllerParams* p) {
+void ReadController(config::YamlFields f, core::FlightControllerParams* p) {
   std::string preset = "tuned";
   f.OneOf("preset", &preset, {"paper", "tuned"});
   *p = preset == "paper" ? core::FlightControllerParams::Paper()
                          : core::FlightControllerParams::Tuned();
-  YamlFields velocity = f.Map("velocity");
+  config::YamlFields velocity = f.Map("velocity");
   velocity.Vector("K_v_Ns_per_m", p->velocity.K_v_Ns_per_m);
   velocity.Number("eta_kappa_per_s", &p->velocity.eta_kappa_per_s);
   velocity.Number("eta_m_per_s", &p->velocity.eta_m_per_s);
@@ -86,7 +84,7 @@ void ReadController(YamlFields f, core::FlightControllerParams* p) {
   velocity.Number("gamma_d", &p->velocity.gamma_d);
   velocity.RejectUnknownKeys();
   velocity.Check(p->velocity.Validate());
-  YamlFields attitude = f.Map("attitude");
+  config::YamlFields attitude = f.Map("attitude");
   attitude.Vector("K_p_Nm_per_rad", p->attitude.K_p_Nm_per_rad);
   attitude.Vector("K_d_Nms_per_rad", p->attitude.K_d_Nms_per_rad);
   attitude.Vector("K_i_Nm_per_rad_s", p->attitude.K_i_Nm_per_rad_s);
@@ -95,7 +93,7 @@ void ReadController(YamlFields f, core::FlightControllerParams* p) {
   f.RejectUnknownKeys();
 }
 
-void ReadAutopilot(YamlFields f, core::AutopilotParams* p) {
+void ReadAutopilot(config::YamlFields f, core::AutopilotParams* p) {
   f.Number("position_rate_hz", &p->position_rate_hz);
   double yaw_rate_deg_s = p->max_yaw_rate_radps / kRadPerDeg;
   f.Number("max_yaw_rate_deg_s", &yaw_rate_deg_s);
@@ -105,12 +103,12 @@ void ReadAutopilot(YamlFields f, core::AutopilotParams* p) {
   f.Check(p->Validate());
 }
 
-void ReadNavigation(YamlFields f, core::RelativeNavigatorParams* p) {
+void ReadNavigation(config::YamlFields f, core::RelativeNavigatorParams* p) {
   f.Number("innovation_gate_nis", &p->innovation_gate_nis);
   f.Degrees("attitude_sigma_deg", &p->attitude_sigma_rad, 0.0, 30.0);
   f.Number("min_position_sigma_m", &p->min_position_sigma_m);
   f.Degrees("min_heading_sigma_deg", &p->min_heading_sigma_rad, 0.0, 60.0);
-  YamlFields filter = f.Map("filter");
+  config::YamlFields filter = f.Map("filter");
   core::InertialFilterParams& k = p->filter;
   filter.Number("accel_noise_density_mps2_per_sqrt_hz", &k.accel_noise_density);
   filter.Number("accel_bias_random_walk_mps2_per_sqrt_s", &k.accel_bias_random_walk);
@@ -124,7 +122,7 @@ void ReadNavigation(YamlFields f, core::RelativeNavigatorParams* p) {
   f.Check(p->Validate());
 }
 
-void ReadFilter(YamlFields f, MissionScenario* s) {
+void ReadFilter(config::YamlFields f, MissionScenario* s) {
   f.String("name", &s->filter);
   f.String("backend", &s->filter_options.backend);
   f.String("fallback_backend", &s->filter_options.fallback_backend);
@@ -132,7 +130,7 @@ void ReadFilter(YamlFields f, MissionScenario* s) {
   f.RejectUnknownKeys();
 }
 
-void ReadCamera(YamlFields f, const std::string& base_dir, CameraSensingParams* p) {
+void ReadCamera(config::YamlFields f, const std::string& base_dir, CameraSensingParams* p) {
   std::string intrinsics, base_layout, target_layout;
   f.String("intrinsics", &intrinsics);
   f.String("base_layout", &base_layout);
@@ -165,13 +163,8 @@ MissionScenario ParseMissionScenario(const std::string& yaml_text, const std::st
                                      const std::string& base_dir) {
   MissionScenario s;
   s.sim = ParseSimConfig(yaml_text, source, /*ignore_other_sections=*/true);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(source + ": not valid YAML: " + e.what());
-  }
-  YamlFields top(root, "", source);
+  const YAML::Node root = config::ParseYaml(yaml_text, source);
+  config::YamlFields top(root, "", source);
   for (const char* section : {"plant", "world", "wind", "imu", "pose_sensor"}) top.Map(section);
   top.String("name", &s.name);
   ReadMission(top.Map("mission"), &s.autopilot.mission);
@@ -179,9 +172,8 @@ MissionScenario ParseMissionScenario(const std::string& yaml_text, const std::st
   ReadAutopilot(top.Map("autopilot"), &s.autopilot);
   ReadNavigation(top.Map("navigation"), &s.autopilot.navigation);
   ReadFilter(top.Map("filter"), &s);
-  top.Map("faults");
+  ReadFaults(top.Map("faults"), &s.faults);
   const YAML::Node& const_root = root;  // the const operator[] looks up without inserting
-  ReadFaults(const_root["faults"], source, &s.faults);
   // With faults injected, a failed backend falls back to `analytic` unless the file says
   // otherwise (fallback_backend: "" keeps hold-only; docs/faults.md).
   const YAML::Node filter = const_root["filter"];
@@ -192,11 +184,11 @@ MissionScenario ParseMissionScenario(const std::string& yaml_text, const std::st
   top.OneOf("sensing", &sensing, {"camera", "ideal"});
   s.sensing = sensing == "camera" ? Sensing::kCamera : Sensing::kIdeal;
   ReadCamera(top.Map("camera"), base_dir, &s.camera);
-  YamlFields start = top.Map("start");
+  config::YamlFields start = top.Map("start");
   start.Vector("xy_W_m", s.start_xy_W_m);
   start.Degrees("yaw_deg", &s.start_yaw_rad, -360.0, 360.0);
   start.RejectUnknownKeys();
-  YamlFields run = top.Map("run");
+  config::YamlFields run = top.Map("run");
   run.Number("max_time_s", &s.max_time_s);
   run.Number("settle_after_landing_s", &s.settle_after_landing_s);
   run.Seed("seed", &s.seed);
@@ -207,11 +199,7 @@ MissionScenario ParseMissionScenario(const std::string& yaml_text, const std::st
 }
 
 MissionScenario LoadMissionScenario(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw std::invalid_argument(path + ": cannot open the mission config file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return ParseMissionScenario(text.str(), path,
+  return ParseMissionScenario(config::ReadTextFile(path, "the mission config file"), path,
                               std::filesystem::path(path).parent_path().string());
 }
 

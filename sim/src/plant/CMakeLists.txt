@@ -8,6 +8,5 @@ target_sources(cbfnav_sim PRIVATE
   dryden_wind.cc
   imu_sensor.cc
   ideal_pose_sensor.cc
-  yaml_fields.cc
   sim_config.cc)
 target_link_libraries(cbfnav_sim PRIVATE yaml-cpp)

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cbfnav/core/common/text.h"
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/frames/format.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::sim {
 namespace {
@@ -17,7 +17,7 @@ constexpr double kMaxAltitude_m = 1000.0 / kFeetPerMeter;  // and its 1000 ft ce
 }  // namespace
 
 std::string WindParams::Validate() const {
-  return core::ParamCheck()
+  return config::ParamCheck()
       .InRange("mean_speed_mps", mean_speed_mps, 0.0, 50.0)
       .InRange("direction_rad", direction_rad, -8.0, 8.0)
       .InRange("w20_mps", w20_mps, 0.0, 50.0)
@@ -63,7 +63,7 @@ DrydenWind::DrydenWind(const WindParams& params, double dt_s)
     throw std::invalid_argument("WindParams: " + why);
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
-    throw std::invalid_argument("DrydenWind: dt_s = " + core::FormatNumber(dt_s) +
+    throw std::invalid_argument("DrydenWind: dt_s = " + FormatNumber(dt_s) +
                                 ": expected a finite number > 0");
   }
   // MIL-F-8785C low altitude, lengths in ft.

@@ -3,12 +3,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::sim {
 
 std::string IdealPoseSensorParams::Validate() const {
-  return core::ParamCheck()
+  return config::ParamCheck()
       .InRange("rate_hz", rate_hz, 0.1, 10000.0)
       .NonNegative("latency_s", latency_s)
       .Require(latency_s * rate_hz < IdealPoseSensor::kCapacity - 1,

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 #include "cbfnav/core/control/vehicle_state.h"
 #include "cbfnav/core/navigation/relative_navigator.h"
 
@@ -29,7 +29,7 @@ std::string_view ToString(ImuModel model) {
 
 std::string InertialAxesErrors::Validate(std::string_view prefix) const {
   const std::string p(prefix);
-  return core::ParamCheck()
+  return config::ParamCheck()
       .NonNegative(p + "noise_density", noise_density)
       .NonNegative(p + "turn_on_bias_sigma", turn_on_bias_sigma)
       .NonNegative(p + "bias_random_walk", bias_random_walk)
@@ -39,7 +39,7 @@ std::string InertialAxesErrors::Validate(std::string_view prefix) const {
 }
 
 std::string AttitudeEstimatorParams::Validate() const {
-  return core::ParamCheck()
+  return config::ParamCheck()
       .InRange("attitude.tilt_time_constant_s", tilt_time_constant_s, 0.01, 1e4)
       .InRange("attitude.gyro_bias_time_constant_s", gyro_bias_time_constant_s, 0.01, 1e5)
       .InRange("attitude.heading_time_constant_s", heading_time_constant_s, 0.01, 1e4)
@@ -53,7 +53,7 @@ std::string ImuParams::Validate() const {
   if (std::string why = accel.Validate("accel."); !why.empty()) return why;
   if (std::string why = gyro.Validate("gyro."); !why.empty()) return why;
   if (std::string why = attitude.Validate(); !why.empty()) return why;
-  return core::ParamCheck()
+  return config::ParamCheck()
       .InRange("rate_hz", rate_hz, 1.0, 100000.0)
       .NonNegative("velocity_noise_mps", velocity_noise_mps)
       .Finite("velocity_bias_mps", velocity_bias_mps)

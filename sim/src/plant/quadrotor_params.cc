@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::sim {
 
 std::string QuadrotorParams::Validate() const {
-  core::ParamCheck check;
+  config::ParamCheck check;
   check.InRange("mass_kg", mass_kg, 0.05, 100.0)
       .Positive("inertia_kgm2", inertia_kgm2)
       .Positive("arm_m", arm_m)

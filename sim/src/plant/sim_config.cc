@@ -1,22 +1,20 @@
 #include "cbfnav/sim/sim_config.h"
 
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
-#include "yaml_fields.h"
+#include "cbfnav/config/yaml_fields.h"
 
 namespace cbfnav::sim {
 namespace {
 
-void ReadPlant(YamlFields f, QuadrotorParams* p) {
+void ReadPlant(config::YamlFields f, QuadrotorParams* p) {
   f.Number("mass_kg", &p->mass_kg);
   f.Vector("inertia_kgm2", p->inertia_kgm2);
   f.Number("arm_m", &p->arm_m);
   f.Number("rate_hz", &p->rate_hz);
   f.Bool("flush_denormals", &p->flush_denormals);
-  YamlFields rotor = f.Map("rotor");
+  config::YamlFields rotor = f.Map("rotor");
   rotor.Number("thrust_coefficient_N_per_radps2", &p->rotor.thrust_coefficient_N_per_radps2);
   rotor.Number("torque_coefficient_Nm_per_radps2", &p->rotor.torque_coefficient_Nm_per_radps2);
   rotor.Number("min_speed_radps", &p->rotor.min_speed_radps);
@@ -24,12 +22,12 @@ void ReadPlant(YamlFields f, QuadrotorParams* p) {
   rotor.Number("time_constant_up_s", &p->rotor.time_constant_up_s);
   rotor.Number("time_constant_down_s", &p->rotor.time_constant_down_s);
   rotor.RejectUnknownKeys();
-  YamlFields drag = f.Map("drag");
+  config::YamlFields drag = f.Map("drag");
   drag.Vector("linear_Ns_per_m", p->drag.linear_Ns_per_m);
   drag.Vector("quadratic_Ns2_per_m2", p->drag.quadratic_Ns2_per_m2);
   drag.Vector("rotational_Nms_per_rad", p->drag.rotational_Nms_per_rad);
   drag.RejectUnknownKeys();
-  YamlFields gear = f.Map("gear");
+  config::YamlFields gear = f.Map("gear");
   gear.VectorList("feet_D_m", p->gear.feet_D.data(), static_cast<int>(p->gear.feet_D.size()));
   gear.Number("stiffness_N_per_m", &p->gear.stiffness_N_per_m);
   gear.Number("damping_Ns_per_m", &p->gear.damping_Ns_per_m);
@@ -41,16 +39,16 @@ void ReadPlant(YamlFields f, QuadrotorParams* p) {
   f.Check(p->Validate());
 }
 
-void ReadPlatform(YamlFields f, PlatformParams* p) {
+void ReadPlatform(config::YamlFields f, PlatformParams* p) {
   f.Vector("center_xy_m", p->center_xy_m);
   f.Vector("size_xy_m", p->size_xy_m);
   f.RejectUnknownKeys();
 }
 
-void ReadWorld(YamlFields f, WorldParams* p) {
+void ReadWorld(config::YamlFields f, WorldParams* p) {
   f.Number("ground_depth_m", &p->ground_depth_m);
   ReadPlatform(f.Map("base_platform"), &p->base_platform);
-  YamlFields target = f.Map("target");
+  config::YamlFields target = f.Map("target");
   target.Vector("p_W_T_m", p->p_W_T_m);
   target.Degrees("yaw_deg", &p->target_yaw_rad, -360.0, 360.0);
   target.RejectUnknownKeys();
@@ -59,7 +57,7 @@ void ReadWorld(YamlFields f, WorldParams* p) {
   f.Check(p->Validate());
 }
 
-void ReadWind(YamlFields f, WindParams* p) {
+void ReadWind(config::YamlFields f, WindParams* p) {
   f.Number("mean_speed_mps", &p->mean_speed_mps);
   f.Degrees("direction_deg", &p->direction_rad, -360.0, 360.0);
   f.Bool("turbulence", &p->turbulence);
@@ -74,7 +72,7 @@ void ReadWind(YamlFields f, WindParams* p) {
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
-void ReadAxes(YamlFields f, const char* unit, InertialAxesErrors* e, bool degrees) {
+void ReadAxes(config::YamlFields f, const char* unit, InertialAxesErrors* e, bool degrees) {
   // The gyroscope's keys are in degrees (per second): its data sheet's units.
   const double scale = degrees ? kRadPerDeg : 1.0;
   const auto number = [&](const std::string& key, double* value) {
@@ -90,14 +88,14 @@ void ReadAxes(YamlFields f, const char* unit, InertialAxesErrors* e, bool degree
   f.RejectUnknownKeys();
 }
 
-void ReadImu(YamlFields f, ImuParams* p) {
+void ReadImu(config::YamlFields f, ImuParams* p) {
   std::string model(ToString(p->model));
   f.OneOf("model", &model, {"mems", "ideal_velocity"});
   p->model = model == "mems" ? ImuModel::kMems : ImuModel::kIdealVelocity;
   f.Number("rate_hz", &p->rate_hz);
   ReadAxes(f.Map("accel"), "mps2", &p->accel, false);
   ReadAxes(f.Map("gyro"), "dps", &p->gyro, true);
-  YamlFields a = f.Map("attitude");
+  config::YamlFields a = f.Map("attitude");
   a.Number("tilt_time_constant_s", &p->attitude.tilt_time_constant_s);
   a.Number("gyro_bias_time_constant_s", &p->attitude.gyro_bias_time_constant_s);
   a.Number("heading_time_constant_s", &p->attitude.heading_time_constant_s);
@@ -112,7 +110,7 @@ void ReadImu(YamlFields f, ImuParams* p) {
   f.Check(p->Validate());
 }
 
-void ReadPoseSensor(YamlFields f, IdealPoseSensorParams* p) {
+void ReadPoseSensor(config::YamlFields f, IdealPoseSensorParams* p) {
   f.Number("rate_hz", &p->rate_hz);
   f.Number("latency_s", &p->latency_s);
   f.Number("position_noise_m", &p->position_noise_m);
@@ -128,14 +126,9 @@ void ReadPoseSensor(YamlFields f, IdealPoseSensorParams* p) {
 
 SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source_name,
                          bool ignore_other_sections) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(source_name + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = config::ParseYaml(yaml_text, source_name);
   SimConfig config;
-  YamlFields top(root, "", source_name);
+  config::YamlFields top(root, "", source_name);
   ReadPlant(top.Map("plant"), &config.plant);
   ReadWorld(top.Map("world"), &config.world);
   ReadWind(top.Map("wind"), &config.wind);
@@ -146,11 +139,8 @@ SimConfig ParseSimConfig(const std::string& yaml_text, const std::string& source
 }
 
 SimConfig LoadSimConfig(const std::string& path, bool ignore_other_sections) {
-  std::ifstream file(path);
-  if (!file) throw std::invalid_argument(path + ": cannot open the sim config file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return ParseSimConfig(text.str(), path, ignore_other_sections);
+  return ParseSimConfig(config::ReadTextFile(path, "the sim config file"), path,
+                        ignore_other_sections);
 }
 
 }  // namespace cbfnav::sim

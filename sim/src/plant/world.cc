@@ -4,12 +4,12 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::sim {
 
 std::string WorldParams::Validate() const {
-  return core::ParamCheck()
+  return config::ParamCheck()
       .Positive("ground_depth_m", ground_depth_m)
       .Positive("base_platform.size_xy_m", base_platform.size_xy_m)
       .Positive("target_platform.size_xy_m", target_platform.size_xy_m)

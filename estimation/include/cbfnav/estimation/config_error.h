@@ -1,15 +1,12 @@
 #pragma once
 
-#include <stdexcept>
-#include <string>
+#include "cbfnav/config/config_error.h"
 
 namespace cbfnav::estimation {
 
-/// A camera or layout file that cannot be used. The message names the file, the key, the value
-/// found and what was expected, e.g. "camera.yaml: camera_matrix.data[0] (fx) = -3: expected > 0".
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// A camera or layout file that cannot be used: the config reader's error (a
+/// std::invalid_argument), e.g. "camera.yaml: camera_matrix.data[0] (fx) = -3: expected in
+/// [1, 1e5] px".
+using ConfigError = config::ConfigError;
 
 }  // namespace cbfnav::estimation

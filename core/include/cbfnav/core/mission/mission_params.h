@@ -7,7 +7,7 @@
 
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
 #include "cbfnav/core/mission/robust_margin.h"
-#include "cbfnav/core/common/parameter_map.h"
+#include "cbfnav/config/parameter_map.h"
 
 namespace cbfnav::core {
 
@@ -33,11 +33,11 @@ struct MissionParams {
   std::string ascending_barrier = "visual_locking";
   /// Its parameters. "visual_locking" takes its cone from `vcbf` (which the reachability check
   /// and the switching guard use too), so these may not set p_D_C or theta_f_rad for it.
-  ParameterMap ascending_barrier_params;
+  config::ParameterMap ascending_barrier_params;
   /// The barrier of approaching and landing. Its argument is the drone in the landing site's
   /// frame, p_T^D (p_W^D on return); the switching rule sets its K1, K2, K3 (eq. K1_K2).
   std::string descending_barrier = "descending";
-  ParameterMap descending_barrier_params;  ///< its parameters at construction
+  config::ParameterMap descending_barrier_params;  ///< its parameters at construction
 
   // Ascending (frame W, VCBF).
   Eigen::Vector3d u_D_apriori{1.0, 0.0, 0.0};  ///< a-priori velocity toward the target, body, m/s

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace cbfnav::core {
+namespace cbfnav::config {
 
 /// Validates a parameter struct field by field and keeps the first violation as
 /// "<name> = <value>: expected <range>", so every Validate() names the field, its value and the
@@ -36,4 +36,4 @@ class ParamCheck {
   std::string message_;
 };
 
-}  // namespace cbfnav::core
+}  // namespace cbfnav::config

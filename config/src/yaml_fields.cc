@@ -1,12 +1,15 @@
-#include "yaml_fields.h"
+#include "cbfnav/config/yaml_fields.h"
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
-#include <stdexcept>
+#include <sstream>
 
-#include "cbfnav/core/common/text.h"
+#include <Eigen/Geometry>
 
-namespace cbfnav::sim {
+#include "cbfnav/frames/format.h"
+
+namespace cbfnav::config {
 namespace {
 
 std::string Show(const YAML::Node& value) {
@@ -18,7 +21,7 @@ std::string Show(const YAML::Node& value) {
 // A map's key as text; YAML allows a list or a map as a key, which no config has.
 std::string KeyText(const YAML::Node& key, const std::string& source, const std::string& path) {
   if (key.IsScalar()) return key.Scalar();
-  throw std::invalid_argument(source + ": " + (path.empty() ? "(top level)" : path) + ": key " +
+  throw ConfigError(source + ": " + (path.empty() ? "(top level)" : path) + ": key " +
                               Show(key) + ": expected a plain name");
 }
 
@@ -29,19 +32,32 @@ std::string Join(const std::string& path, const std::string& key) {
 
 }  // namespace
 
-YamlFields::YamlFields(const YAML::Node& node, std::string path, const std::string& source)
-    : node_(node), path_(std::move(path)), source_(source) {
+YamlFields::YamlFields(const YAML::Node& node, std::string path, std::string source)
+    : node_(node), path_(std::move(path)), source_(std::move(source)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) Fail("", node_, "a map of keys");
 }
 
 void YamlFields::Fail(const std::string& key, const YAML::Node& value,
                       const std::string& expected) const {
-  throw std::invalid_argument(source_ + ": " + Join(path_, key) + " = " + Show(value) + ": expected " +
+  throw ConfigError(source_ + ": " + Join(path_, key) + " = " + Show(value) + ": expected " +
                               expected);
 }
 
+void YamlFields::Problem(const std::string& key, const std::string& problem) const {
+  throw ConfigError(source_ + ": " + Join(path_, key) + ": " + problem);
+}
+
+bool YamlFields::Has(const char* key) {
+  const YAML::Node n = Find(key);
+  return n.IsDefined() && !n.IsNull();
+}
+
+void YamlFields::Require(const char* key) {
+  if (!Has(key)) Problem(key, "missing (required)");
+}
+
 YAML::Node YamlFields::Find(const char* key) {
-  used_.insert(key);
+  if (used_.insert(key).second) read_order_.push_back(key);
   if (!node_.IsDefined() || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
   // The const operator[] looks up; the non-const one would insert a null entry.
   const YAML::Node& node = node_;
@@ -59,6 +75,15 @@ void YamlFields::Number(const char* key, double* value) {
   }
 }
 
+void YamlFields::FiniteNumber(const char* key, double* value) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  double read = 0.0;
+  Number(key, &read);
+  if (!std::isfinite(read)) Fail(key, n, "a finite number");
+  *value = read;
+}
+
 void YamlFields::Degrees(const char* key, double* value_rad, double min_deg, double max_deg) {
   const YAML::Node n = Find(key);
   if (!n) return;
@@ -70,7 +95,7 @@ void YamlFields::Degrees(const char* key, double* value_rad, double min_deg, dou
   }
   if (!std::isfinite(deg) || deg < min_deg || deg > max_deg) {
     Fail(key, n,
-         "degrees in [" + core::FormatNumber(min_deg) + ", " + core::FormatNumber(max_deg) + "]");
+         "degrees in [" + FormatNumber(min_deg) + ", " + FormatNumber(max_deg) + "]");
   }
   *value_rad = deg * std::numbers::pi / 180.0;
 }
@@ -117,12 +142,12 @@ void YamlFields::StringMap(const char* key, std::map<std::string, std::string>* 
   }
 }
 
-void YamlFields::Parameters(const char* key, core::ParameterMap* value) {
+void YamlFields::Parameters(const char* key, ParameterMap* value) {
   const YAML::Node n = Find(key);
   if (!n) return;
   const std::string expected = "a map of name: number or name: [numbers]";
   if (!n.IsMap()) Fail(key, n, expected);
-  core::ParameterMap read;
+  ParameterMap read;
   for (const auto& entry : n) {
     const std::string name = KeyText(entry.first, source_, Join(path_, key));
     std::vector<double>& numbers = read[name];
@@ -157,9 +182,18 @@ void YamlFields::Integer(const char* key, int* value) {
   try {
     if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
     *value = n.as<int>();
+    return;
   } catch (const YAML::Exception&) {
-    Fail(key, n, "an integer");
   }
+  // A whole number written as one ("640.0", as calibration tools may write it) is one too.
+  double number = 0.0;
+  try {
+    number = n.as<double>();
+  } catch (const YAML::Exception&) {
+    Fail(key, n, "a whole number");
+  }
+  if (!(number == std::floor(number) && std::abs(number) <= 1e9)) Fail(key, n, "a whole number");
+  *value = static_cast<int>(number);
 }
 
 void YamlFields::Vector(const char* key, Eigen::Ref<Eigen::VectorXd> value) {
@@ -197,8 +231,95 @@ void YamlFields::ReadVector(const std::string& key, const YAML::Node& n,
   }
 }
 
+void YamlFields::Numbers(const char* key, std::vector<double>* values, std::size_t count,
+                         const std::string& what) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  std::vector<double> read;
+  ReadNumbers(key, n, &read);
+  if (count > 0 && read.size() != count) {
+    Problem(key, "has " + std::to_string(read.size()) + " numbers: expected " +
+                     std::to_string(count) + (what.empty() ? "" : " " + what));
+  }
+  *values = std::move(read);
+}
+
+void YamlFields::ReadNumbers(const std::string& key, const YAML::Node& n,
+                             std::vector<double>* values) const {
+  if (!n.IsSequence()) Fail(key, n, "a list of numbers");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string item = key + "[" + std::to_string(i) + "]";
+    if (n[i].IsSequence()) {  // nested rows, e.g. a matrix written as [[..],[..]]
+      ReadNumbers(item, n[i], values);
+      continue;
+    }
+    double v = 0.0;
+    try {
+      if (!n[i].IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
+      v = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(item, n[i], "a number");
+    }
+    if (!std::isfinite(v)) Fail(item, n[i], "a finite number");
+    values->push_back(v);
+  }
+}
+
+void YamlFields::NumberList(const char* key, std::vector<double>* values,
+                            const std::string& expected) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  if (!n.IsSequence()) Fail(key, n, expected);
+  std::vector<double> read;
+  for (const YAML::Node& item : n) {
+    try {
+      if (!item.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
+      read.push_back(item.as<double>());
+    } catch (const YAML::Exception&) {
+      Fail(key, n, expected);
+    }
+  }
+  *values = std::move(read);
+}
+
+void YamlFields::Rotation(const char* key, Eigen::Matrix3d* value) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  std::vector<double> v;
+  Numbers(key, &v, 9, "(a 3x3 rotation)");
+  Eigen::Matrix3d R;
+  R << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+  const double orthogonality = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+  if (orthogonality > 1e-3 || R.determinant() < 0.0) {
+    Fail(key, n, "a rotation matrix (orthonormal within 1e-3, determinant +1)");
+  }
+  *value = Eigen::Quaterniond(R).normalized().toRotationMatrix();
+}
+
 YamlFields YamlFields::Map(const char* key) {
   return YamlFields(Find(key), Join(path_, key), source_);
+}
+
+std::size_t YamlFields::ListSize(const char* key, const std::string& what) {
+  const YAML::Node n = Find(key);
+  if (!n) return 0;
+  if (!n.IsSequence()) Fail(key, n, what);
+  return n.size();
+}
+
+YamlFields YamlFields::Item(const char* key, std::size_t i) {
+  const YAML::Node n = Find(key);
+  const std::string path = Join(path_, std::string(key) + "[" + std::to_string(i) + "]");
+  if (!n || !n.IsSequence() || i >= n.size()) return YamlFields(YAML::Node(), path, source_);
+  return YamlFields(n[i], path, source_);
+}
+
+void YamlFields::CheckRange(const std::string& key, double value, double lo, double hi,
+                            const std::string& expected) const {
+  if (!(value >= lo && value <= hi)) {
+    throw ConfigError(source_ + ": " + Join(path_, key) + " = " + FormatNumber(value) +
+                      ": expected " + expected);
+  }
 }
 
 void YamlFields::RejectUnknownKeys() const {
@@ -207,15 +328,33 @@ void YamlFields::RejectUnknownKeys() const {
     const std::string key = KeyText(entry.first, source_, path_);
     if (!used_.count(key)) {
       std::string known;
-      for (const std::string& k : used_) known += (known.empty() ? "" : ", ") + k;
-      throw std::invalid_argument(source_ + ": " + Join(path_, key) + ": unknown key (known: " +
+      for (const std::string& k : read_order_) known += (known.empty() ? "" : ", ") + k;
+      throw ConfigError(source_ + ": " + Join(path_, key) + ": unknown key (known: " +
                                   known + ")");
     }
   }
 }
 
 void YamlFields::Check(const std::string& message) const {
-  if (!message.empty()) throw std::invalid_argument(source_ + ": " + Join(path_, message));
+  if (!message.empty()) throw ConfigError(source_ + ": " + Join(path_, message));
 }
 
-}  // namespace cbfnav::sim
+YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  std::string cleaned = text;
+  if (cleaned.rfind("%YAML:", 0) == 0) cleaned.erase(0, cleaned.find('\n'));
+  try {
+    return YAML::Load(cleaned);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ": not valid YAML: " + e.what());
+  }
+}
+
+std::string ReadTextFile(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open " + what);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+}  // namespace cbfnav::config

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-namespace cbfnav::core {
+namespace cbfnav::config {
 
 /// Named numeric parameters for factories that create things by name (barriers, filters), so that
 /// a config file can set them without the factory knowing the config format. A scalar is a
@@ -17,7 +17,8 @@ using ParameterMap = std::map<std::string, std::vector<double>>;
 
 /// Reads a ParameterMap into typed fields, remembering which keys were used so that unknown keys
 /// can be rejected. Every error names the key, the value and what was expected, prefixed by
-/// `context` (e.g. "barrier 'visual_locking'"). Errors throw std::invalid_argument.
+/// `context` (e.g. "barrier 'visual_locking'"). Errors throw ConfigError (a
+/// std::invalid_argument) in the config reader's form (cbfnav/config/yaml_fields.h).
 class ParameterReader {
  public:
   ParameterReader(std::string context, const ParameterMap& params);
@@ -37,4 +38,4 @@ class ParameterReader {
   std::set<std::string, std::less<>> used_;
 };
 
-}  // namespace cbfnav::core
+}  // namespace cbfnav::config

@@ -1,10 +1,10 @@
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 #include <cmath>
 
-#include "cbfnav/core/common/text.h"
+#include "cbfnav/frames/format.h"
 
-namespace cbfnav::core {
+namespace cbfnav::config {
 
 ParamCheck& ParamCheck::Fail(std::string_view name, const std::string& value,
                              std::string_view expected) {
@@ -50,4 +50,4 @@ ParamCheck& ParamCheck::Require(bool ok, std::string_view what) {
   return *this;
 }
 
-}  // namespace cbfnav::core
+}  // namespace cbfnav::config

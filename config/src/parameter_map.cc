@@ -1,12 +1,14 @@
-#include "cbfnav/core/common/parameter_map.h"
+#include "cbfnav/config/parameter_map.h"
 
 #include <cmath>
-#include <stdexcept>
 
-#include "cbfnav/core/common/text.h"
+#include "cbfnav/config/config_error.h"
+#include "cbfnav/frames/format.h"
 
-namespace cbfnav::core {
+namespace cbfnav::config {
 
+// The messages name the key in quotes after `context`, which names the config key path the map
+// was read from ("mission.descending_barrier = 'descending': barrier 'descending': ...").
 ParameterReader::ParameterReader(std::string context, const ParameterMap& params)
     : context_(std::move(context)), params_(params) {}
 
@@ -16,14 +18,13 @@ const std::vector<double>* ParameterReader::Find(std::string_view key,
   if (it == params_.end()) return nullptr;
   used_.insert(it->first);
   if (it->second.size() != expected_size) {
-    throw std::invalid_argument(context_ + ": '" + it->first + "' has " +
-                                std::to_string(it->second.size()) + " values, expected " +
-                                std::to_string(expected_size));
+    throw ConfigError(context_ + ": '" + it->first + "' has " + std::to_string(it->second.size()) +
+                      " values, expected " + std::to_string(expected_size));
   }
   for (double v : it->second) {
     if (!std::isfinite(v)) {
-      throw std::invalid_argument(context_ + ": '" + it->first + "' = " + FormatNumber(v) +
-                                  " must be finite");
+      throw ConfigError(context_ + ": '" + it->first + "' = " + FormatNumber(v) +
+                        " must be finite");
     }
   }
   return &it->second;
@@ -34,9 +35,8 @@ void ParameterReader::Scalar(std::string_view key, double* value, double min, do
   if (found == nullptr) return;
   const double v = (*found)[0];
   if (v < min || v > max) {
-    throw std::invalid_argument(context_ + ": '" + std::string(key) + "' = " + FormatNumber(v) +
-                                " is outside [" + FormatNumber(min) + ", " + FormatNumber(max) +
-                                "]");
+    throw ConfigError(context_ + ": '" + std::string(key) + "' = " + FormatNumber(v) +
+                      " is outside [" + FormatNumber(min) + ", " + FormatNumber(max) + "]");
   }
   *value = v;
 }
@@ -48,10 +48,8 @@ void ParameterReader::Vector3(std::string_view key, Eigen::Vector3d* value) {
 
 void ParameterReader::RejectUnknownKeys() const {
   for (const auto& [key, unused] : params_) {
-    if (!used_.contains(key)) {
-      throw std::invalid_argument(context_ + ": unknown parameter '" + key + "'");
-    }
+    if (!used_.contains(key)) throw ConfigError(context_ + ": unknown parameter '" + key + "'");
   }
 }
 
-}  // namespace cbfnav::core
+}  // namespace cbfnav::config
