@@ -2,6 +2,7 @@
 // data, and after landing.
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "cbfnav/core/autopilot/autopilot.h"
@@ -49,6 +50,30 @@ TEST(Autopilot, RunsThePositionLoopAtItsRate) {
     position_steps += autopilot.Step(0.001 * k, 0.001).position_step ? 1 : 0;
   }
   EXPECT_EQ(position_steps, 100);
+}
+
+TEST(Autopilot, FliesTheFlightControllerTheClosedLoopTestsFly) {
+  // GIVEN a velocity loop that may ask more thrust than the mixer's four rotors give
+  AutopilotParams p = NoAlignment();
+  p.flight.velocity.max_thrust_N = 4.0 * QuadXMixer(p.flight.mixer).max_rotor_thrust_N() + 1.0;
+  ASSERT_EQ(p.flight.velocity.Validate(), "");  // each part alone is valid
+  // THEN the autopilot refuses it as the FlightController does: it is that stack, not a copy
+  const auto refused = ::testing::ThrowsMessage<std::invalid_argument>(
+      ::testing::HasSubstr("velocity.max_thrust_N"));
+  EXPECT_THAT([&] { FlightController{p.flight}; }, refused);
+  EXPECT_THAT([&] { Autopilot(p, MakeSafetyFilter("cbf_qp")); }, refused);
+  // AND with the same inputs both stacks command the same rotor speeds
+  Autopilot autopilot(NoAlignment(), MakeSafetyFilter("cbf_qp"));
+  autopilot.OnImu(LevelAtRest(0.0));
+  const AutopilotOutput& out = autopilot.Step(0.0, 0.001);
+  FlightController flight(NoAlignment().flight);
+  const VelocityCommand velocity =
+      flight.StepVelocity(autopilot.navigator().StateIn(RobotFrame::kBase).v_i, out.v_des_i, 0.01);
+  const AttitudeCommand attitude =
+      flight.StepAttitude(autopilot.navigator().StateIn(RobotFrame::kBase), velocity.tau_p_i,
+                          out.yaw_setpoint_rad, 0.001);
+  EXPECT_EQ(velocity.tau_p_i, out.velocity.tau_p_i);
+  EXPECT_EQ(flight.Mix(attitude.thrust_N, attitude.torque_D).speed_radps, out.rotor_speed_radps);
 }
 
 TEST(Autopilot, StandsStillWhileItAlignsOnTheGround) {

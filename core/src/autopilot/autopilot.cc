@@ -40,9 +40,7 @@ Autopilot::Autopilot(const AutopilotParams& params, std::unique_ptr<SafetyFilter
     : params_(params),
       navigator_(params.navigation),
       mission_(params.mission, std::move(filter)),
-      velocity_(params.flight.velocity),
-      attitude_(params.flight.attitude),
-      mixer_(params.flight.mixer),
+      flight_(params.flight),
       position_period_s_(1.0 / params.position_rate_hz) {
   if (std::string why = params_.Validate(); !why.empty()) {
     throw std::invalid_argument("autopilot: " + why);
@@ -52,8 +50,7 @@ Autopilot::Autopilot(const AutopilotParams& params, std::unique_ptr<SafetyFilter
 void Autopilot::Reset() {
   navigator_.Reset();
   mission_.Reset();
-  velocity_.Reset();
-  attitude_.Reset();
+  flight_.Reset();
   output_ = AutopilotOutput{};
   mission_command_ = MissionCommand{};
   next_position_s_ = 0.0;
@@ -107,7 +104,7 @@ void Autopilot::PositionStep(double t_s) {
     // prevents, and push straight up so the drone is held level while the thrust goes.
     output_.velocity.tau_p_i.head<2>().setZero();
   } else {
-    output_.velocity = velocity_.Step(state_i.v_i, output_.v_des_i, dt);
+    output_.velocity = flight_.StepVelocity(state_i.v_i, output_.v_des_i, dt);
   }
 
   const double max_turn = params_.max_yaw_rate_radps * dt;
@@ -145,9 +142,9 @@ const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
     if (next_position_s_ <= t_s) next_position_s_ = t_s + position_period_s_;
   }
 
-  output_.attitude = attitude_.Step(MakeAttitudeInput(navigator_.StateIn(output_.frame),
-                                                      output_.velocity.tau_p_i,
-                                                      output_.yaw_setpoint_rad, dt_s));
+  output_.attitude = flight_.StepAttitude(navigator_.StateIn(output_.frame),
+                                          output_.velocity.tau_p_i, output_.yaw_setpoint_rad,
+                                          dt_s);
 
   const double scale = std::clamp(mission_command_.thrust_scale, 0.0, 1.0);
   if (mission_command_.phase == MissionPhase::kLanded || scale == 0.0) {
@@ -155,13 +152,14 @@ const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {
     return output_;
   }
   // Only the collective thrust ramps: the attitude keeps its full authority until motors off.
-  const RotorCommand rotors = mixer_.Mix(scale * output_.attitude.thrust_N,
-                                         output_.attitude.torque_D);
+  const RotorCommand rotors = flight_.Mix(scale * output_.attitude.thrust_N,
+                                          output_.attitude.torque_D);
   output_.rotor_command_replaced = rotors.input_invalid || !rotors.speed_radps.allFinite();
   if (output_.rotor_command_replaced) {
     ++output_.rotor_command_replacements;
     const Eigen::Vector4d hover =
-        mixer_.Mix(velocity_.m_hat_kg() * kGravity_mps2, Eigen::Vector3d::Zero()).speed_radps;
+        flight_.Mix(flight_.velocity().m_hat_kg() * kGravity_mps2, Eigen::Vector3d::Zero())
+            .speed_radps;
     output_.rotor_speed_radps = SafeRotorSpeeds(
         rotors, has_last_rotor_speed_ ? &last_rotor_speed_radps_ : nullptr, hover);
   } else {

@@ -33,10 +33,9 @@ void FlightController::Reset() {
 FlightCommand FlightController::Step(const InertialState& state_i, const FlightSetpoint& setpoint,
                                      double dt_s) noexcept {
   FlightCommand out;
-  out.velocity = velocity_.Step(state_i.v_i, setpoint.v_des_i, dt_s);
-  out.attitude = attitude_.Step(
-      MakeAttitudeInput(state_i, out.velocity.tau_p_i, setpoint.yaw_des_rad, dt_s));
-  out.rotors = mixer_.Mix(out.attitude.thrust_N, out.attitude.torque_D);
+  out.velocity = StepVelocity(state_i.v_i, setpoint.v_des_i, dt_s);
+  out.attitude = StepAttitude(state_i, out.velocity.tau_p_i, setpoint.yaw_des_rad, dt_s);
+  out.rotors = Mix(out.attitude.thrust_N, out.attitude.torque_D);
   return out;
 }
 

@@ -7,10 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "cbfnav/core/control/adaptive_velocity_controller.h"
-#include "cbfnav/core/control/attitude_controller.h"
 #include "cbfnav/core/control/flight_controller.h"
-#include "cbfnav/core/control/quad_x_mixer.h"
 #include "cbfnav/core/mission/mission.h"
 #include "cbfnav/core/navigation/relative_navigator.h"
 
@@ -65,11 +62,12 @@ Eigen::Vector4d SafeRotorSpeeds(const RotorCommand& mixed, const Eigen::Vector4d
 /// The drone's onboard software, as the paper's block diagram (Fig. 4) draws it: relative
 /// navigation from the markers and the IMU, the switched-CBF mission and its safety filter, the
 /// adaptive velocity tracker at the position rate, and the attitude PID and mixer at the IMU
-/// rate. Middleware-free: a simulator, a ROS 2 node or a MAVLink bridge feeds it IMU samples and
+/// rate (one FlightController, the stack the closed-loop tests fly). Middleware-free: a simulator, a ROS 2 node or a MAVLink bridge feeds it IMU samples and
 /// pose measurements and calls Step() at the attitude rate. No allocation per step, never throws.
 class Autopilot {
  public:
-  /// Throws std::invalid_argument when a part's params are invalid or `filter` is null.
+  /// Throws std::invalid_argument when a part's params are invalid (FlightController's checks
+  /// included) or `filter` is null.
   Autopilot(const AutopilotParams& params, std::unique_ptr<SafetyFilter> filter);
 
   void Reset();
@@ -86,7 +84,7 @@ class Autopilot {
   const Mission& mission() const { return mission_; }
   const MissionCommand& mission_command() const { return mission_command_; }
   const RelativeNavigator& navigator() const { return navigator_; }
-  const AdaptiveVelocityController& velocity_controller() const { return velocity_; }
+  const AdaptiveVelocityController& velocity_controller() const { return flight_.velocity(); }
   const AutopilotParams& params() const { return params_; }
   int overruns() const { return output_.overruns; }
   const AutopilotOutput& output() const { return output_; }
@@ -98,9 +96,7 @@ class Autopilot {
   AutopilotParams params_;
   RelativeNavigator navigator_;
   Mission mission_;
-  AdaptiveVelocityController velocity_;
-  AttitudeController attitude_;
-  QuadXMixer mixer_;
+  FlightController flight_;
   AutopilotOutput output_;
   MissionCommand mission_command_;
   double position_period_s_;

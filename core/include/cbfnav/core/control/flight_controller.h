@@ -36,18 +36,38 @@ struct FlightCommand {
   }
 };
 
-/// The paper's two inner loops and the mixer in one call: velocity tracker -> desired rotation
-/// and attitude PID -> rotor speeds. Frame i is whichever z-down level frame the state and the
-/// setpoint are given in (W while ascending, T while descending); the adaptive estimates are
-/// scalars (and a horizontal force) that carry over a frame switch. No allocation, never throws.
+/// The paper's two inner loops and the mixer: velocity tracker -> desired rotation and attitude
+/// PID -> rotor speeds. The one control stack: the Autopilot that missions fly runs these stages
+/// at their own rates (StepVelocity at the position rate, StepAttitude and Mix at the IMU rate),
+/// and Step() runs all three at one rate for the closed-loop tests, so both fly the same objects.
+/// Frame i is whichever z-down level frame the state and the setpoint are given in (W while
+/// ascending, T while descending); the adaptive estimates are scalars (and a horizontal force)
+/// that carry over a frame switch. No allocation, never throws.
 class FlightController {
  public:
   /// Throws std::invalid_argument when a part's params are invalid, or when the velocity loop
   /// may ask more thrust than the mixer's rotors can give (velocity.max_thrust_N > 4 f_max).
   explicit FlightController(const FlightControllerParams& params = FlightControllerParams::Tuned());
 
+  /// The three stages at one rate.
   FlightCommand Step(const InertialState& state_i, const FlightSetpoint& setpoint,
                      double dt_s) noexcept;
+
+  /// The velocity tracker alone (eq. pos_control): the force tau_p to fly v_des_i.
+  VelocityCommand StepVelocity(const Eigen::Vector3d& v_i, const Eigen::Vector3d& v_des_i,
+                               double dt_s) noexcept {
+    return velocity_.Step(v_i, v_des_i, dt_s);
+  }
+  /// The attitude PID alone (eq. att_control), toward the rotation that points the thrust along
+  /// tau_p_i with heading yaw_des_rad.
+  AttitudeCommand StepAttitude(const InertialState& state_i, const Eigen::Vector3d& tau_p_i,
+                               double yaw_des_rad, double dt_s) noexcept {
+    return attitude_.Step(MakeAttitudeInput(state_i, tau_p_i, yaw_des_rad, dt_s));
+  }
+  /// The mixer alone: rotor speeds for a collective thrust and body torques.
+  RotorCommand Mix(double thrust_N, const Eigen::Vector3d& torque_D) const noexcept {
+    return mixer_.Mix(thrust_N, torque_D);
+  }
 
   void Reset();
 
