@@ -292,7 +292,8 @@ int RunOffboard(const OffboardCommand& o) {
   sim::MissionResult result = flight.Finish(t_end);
   if (!o.truth.empty() && !result.rows.empty()) {
     try {
-      MergeTruth(ReadTruth(o.truth, result.rows.back().t_s, 3.0), &result);
+      MergeTruth(ReadTruth(o.truth, result.rows.back().t_s, 3.0), scenario.autopilot.mission,
+                 &result);
     } catch (const std::exception& e) {
       std::cerr << "cbfnav offboard: " << e.what() << "\n";
     }

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "cbfnav/core/barriers/descending_cbf.h"
+#include "cbfnav/core/mission/mission_barriers.h"
 
 namespace cbfnav::app {
 namespace {
@@ -62,9 +62,11 @@ std::vector<TruthRow> ReadTruth(const std::string& path, double until_s, double 
   return rows;
 }
 
-void MergeTruth(const std::vector<TruthRow>& truth, sim::MissionResult* result) {
+void MergeTruth(const std::vector<TruthRow>& truth, const core::MissionParams& mission,
+                sim::MissionResult* result) {
   if (truth.empty()) return;
-  core::DescendingCbf dcbf;
+  const std::unique_ptr<core::BarrierFunction> descending =
+      core::MakeDescendingBarrier(mission);
   result->min_h_v.clear();
   result->min_h_d.clear();
   const auto keep_min = [](std::map<std::string, double>* mins, const std::string& phase, double v) {
@@ -86,8 +88,8 @@ void MergeTruth(const std::vector<TruthRow>& truth, sim::MissionResult* result) 
     row.p_D_W_true = x.p_D_W;
     row.v_W_true = x.v_W;
     row.h_v_true = x.h_v;
-    dcbf.set_params(row.dcbf);
-    row.h_d_true = dcbf.Evaluate(x.p_T_D).h;
+    descending->SetSwitchingParams(row.dcbf);
+    row.h_d_true = descending->Evaluate(x.p_T_D).h;
     const std::string phase(core::ToString(row.phase));
     if (row.phase == core::MissionPhase::kTakeOff || row.phase == core::MissionPhase::kAscending) {
       keep_min(&result->min_h_v, phase, row.h_v_true);

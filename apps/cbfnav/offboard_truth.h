@@ -26,9 +26,11 @@ struct TruthRow {
 std::vector<TruthRow> ReadTruth(const std::string& path, double until_s, double wait_s);
 
 /// For judging a flight of the onboard app against the simulator's truth: fills every row's
-/// true columns from the truth row nearest in time, h_d_true from the row's own DCBF parameters,
+/// true columns from the truth row nearest in time, h_d_true from the mission's descending
+/// barrier (the one `mission` names, with the row's own switching parameters),
 /// the minimum true barrier values per phase, and the touchdown (the first contact once the
 /// mission descends to it), landing error and outcome as `cbfnav fly` computes them.
-void MergeTruth(const std::vector<TruthRow>& truth, sim::MissionResult* result);
+void MergeTruth(const std::vector<TruthRow>& truth, const core::MissionParams& mission,
+                sim::MissionResult* result);
 
 }  // namespace cbfnav::app

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cbfnav/core/barriers/visual_locking_cbf.h"
+#include "cbfnav/core/mission/mission_barriers.h"
 #include "cbfnav/mavlink/connection.h"
 #include "cbfnav/sim/mission/camera_pose_source.h"
 #include "cbfnav/sim/mission/mission_config.h"
@@ -50,7 +50,9 @@ void WriteTruthHeader(std::ostream& out) {
          "surface,setpoint_age_s\n";
 }
 
-void WriteTruthRow(std::ostream& out, const SitlVehicle& v, const core::VisualLockingCbf& vcbf) {
+// h_v_true is the mission's own ascending barrier (the one its file names) at the true state.
+void WriteTruthRow(std::ostream& out, const SitlVehicle& v,
+                   const core::BarrierFunction& ascending) {
   const sim::PlantState& x = v.truth();
   const Eigen::Vector3d p_T = v.world().ToTarget(x.p_W_D);
   const Eigen::Vector3d p_D_W = -(x.q_W_D.conjugate() * x.p_W_D);
@@ -60,7 +62,7 @@ void WriteTruthRow(std::ostream& out, const SitlVehicle& v, const core::VisualLo
     out << ',' << e.x() << ',' << e.y() << ',' << e.z();
   }
   out << ',' << x.q_W_D.w() << ',' << x.q_W_D.x() << ',' << x.q_W_D.y() << ',' << x.q_W_D.z()
-      << ',' << vcbf.Evaluate(p_D_W).h << ',' << v.plant().contact().feet_in_contact() << ','
+      << ',' << ascending.Evaluate(p_D_W).h << ',' << v.plant().contact().feet_in_contact() << ','
       << sim::ToString(SurfaceUnder(v.plant())) << ',' << age << '\n';
   out.flush();  // the offboard app's --truth reads it while this process runs
 }
@@ -159,7 +161,8 @@ int RunSitl(const SitlCommand& o) {
   }
   truth.precision(9);
   WriteTruthHeader(truth);
-  const core::VisualLockingCbf vcbf(scenario.autopilot.mission.vcbf);
+  const std::unique_ptr<core::BarrierFunction> ascending =
+      core::MakeAscendingBarrier(scenario.autopilot.mission);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   if (!o.quiet) {
@@ -194,7 +197,7 @@ int RunSitl(const SitlCommand& o) {
     }
     for (const auto& m : out) link->Send(m);
     out.clear();
-    if (truth_clock.Due(t)) WriteTruthRow(truth, *vehicle, vcbf);
+    if (truth_clock.Due(t)) WriteTruthRow(truth, *vehicle, *ascending);
     for (; events_logged < vehicle->events().size(); ++events_logged) {
       const VehicleEvent& e = vehicle->events()[events_logged];
       if (!o.quiet) std::fprintf(stderr, "\n[%7.2f s] %s\n", e.t_s, e.what.c_str());

@@ -24,6 +24,13 @@ if(CMAKE_GENERATOR MATCHES "Makefiles")
   set_tests_properties(cbfnav_link_line_names_no_solver PROPERTIES WILL_FAIL TRUE)
 endif()
 
+# The offboard app's truth merge (its true barrier values are the mission's named barriers).
+cbfnav_add_test(offboard_truth_test
+  SOURCES offboard_truth_test.cc ${PROJECT_SOURCE_DIR}/apps/cbfnav/offboard_truth.cc
+  LIBS cbfnav::sim
+  LABELS apps)
+target_include_directories(offboard_truth_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/cbfnav)
+
 # The offboard app's adapter, protocol state machine and vehicle file, without processes.
 cbfnav_add_test(offboard_unit_test
   SOURCES offboard_adapter_test.cc offboard_session_test.cc
