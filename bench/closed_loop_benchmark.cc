@@ -74,7 +74,7 @@ class AscendingFlight {
       // with a foot still on the base makes the drone pivot on it in the wind.
       request_.u_nom = request_.p.z() < kLiftOffHeight_m ? kClimb : kTowardTarget;
       filter_->Filter(request_, &filtered_);
-      bad_filter_results_ += filtered_.status == core::FilterStatus::kHold ||
+      bad_filter_results_ += filtered_.status == core::FilterStatus::kFilterFailed ||
                              filtered_.status == core::FilterStatus::kInvalidInput;
       const core::FlightSetpoint setpoint{state.q_i_D * filtered_.u, 0.0};  // eq. (des_vel)
       const double dt = has_sample_ ? sample->stamp_s - last_stamp_s_ : 0.0;

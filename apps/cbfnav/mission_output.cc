@@ -105,7 +105,7 @@ void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& pat
     out << ',';
     Put(out, r.h_d);
     out << ',' << r.h_v_true << ',' << r.h_d_true << ',' << r.dcbf.K1 << ',' << r.dcbf.K2 << ','
-        << r.dcbf.K3 << ',' << r.kappa_hat_N << ',' << r.m_hat_kg << ',' << (r.filtered ? 1 : 0)
+        << r.dcbf.K3 << ',' << r.kappa_hat_N << ',' << r.m_hat_kg << ',' << (r.pose_trusted ? 1 : 0)
         << ',' << core::ToString(r.filter_status) << ',' << solvers::ToString(r.qp_status) << ','
         << r.solve_time_s << ',' << core::ToString(r.pose_loss) << ',' << r.wind_speed_mps
         << '\n';

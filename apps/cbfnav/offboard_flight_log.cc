@@ -42,12 +42,12 @@ void OffboardFlightLog::OnPositionStep(double t_s, const core::AutopilotOutput& 
   const std::string phase(core::ToString(command.phase));
   result_.phase_time_s[phase] += period;
   if (command.pose_loss != core::PoseLossResponse::kNone) result_.pose_lost_s[phase] += period;
-  if (command.filtered) {
+  if (command.pose_trusted) {
     solve_times_s_.push_back(row.solve_time_s);
     ++result_.filter_status_counts[std::string(core::ToString(row.filter_status))];
     ++result_.qp_status_counts[std::string(solvers::ToString(row.qp_status))];
     if (row.fallback_used) ++result_.fallback_events;
-    else if (row.filter_status == core::FilterStatus::kHold) ++result_.backend_hold_events;
+    else if (row.filter_status == core::FilterStatus::kFilterFailed) ++result_.backend_hold_events;
   }
   result_.rows.push_back(row);
 }

@@ -20,7 +20,7 @@ AttitudeSetpointInput Level(const Eigen::Quaterniond& q_des, double thrust_N, do
 }
 
 TEST(AttitudeSetpoint, OnTheSetpointThereIsNoTorqueAndTheThrustPassesThrough) {
-  AttitudeController controller;
+  AttitudeController controller(AttitudeParams::Tuned());
   AttitudeSetpointInput in = Level(Rx(0.2), 17.5, 0.001);
   in.q_i_D = Rx(0.2);
   const AttitudeCommand out = controller.StepSetpoint(in);
@@ -49,7 +49,7 @@ TEST(AttitudeSetpoint, AgreesWithTheForceEntryOnTheSameDesiredAttitude) {
   InertialState state;
   state.q_i_D = Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 2, 0).normalized()));
   state.omega_D = {0.1, -0.2, 0.05};
-  AttitudeController by_force, by_setpoint;
+  AttitudeController by_force(AttitudeParams::Tuned()), by_setpoint(AttitudeParams::Tuned());
   for (int k = 0; k < 5; ++k) {  // a few steps, so the integral takes part
     const AttitudeCommand a = by_force.Step(MakeAttitudeInput(state, tau_i, 0.3, 0.001));
     AttitudeSetpointInput in;
@@ -66,7 +66,7 @@ TEST(AttitudeSetpoint, AgreesWithTheForceEntryOnTheSameDesiredAttitude) {
 }
 
 TEST(AttitudeSetpoint, AnInvalidSetpointKeepsTheLastValidOne) {
-  AttitudeController controller;
+  AttitudeController controller(AttitudeParams::Tuned());
   controller.StepSetpoint(Level(Rx(0.1), 15.0));
   for (AttitudeSetpointInput bad : {Level(Eigen::Quaterniond(NAN, 0, 0, 0), 15.0),
                                     Level(Eigen::Quaterniond(0, 0, 0, 0), 15.0),
@@ -87,7 +87,7 @@ TEST(AttitudeSetpoint, AnInvalidSetpointKeepsTheLastValidOne) {
 TEST(AttitudeSetpoint, ClosedLoopSettlesOnATiltedSetpoint) {
   // A rigid body with the X500's roll inertia (0.0217 kg m^2), the tuned PID at 1 kHz, asked for
   // 20 degrees of roll: within 0.5 s (the 15 rad/s design bandwidth) it is within a degree.
-  AttitudeController controller;
+  AttitudeController controller(AttitudeParams::Tuned());
   const double J = 0.0217, dt = 0.001, target = 20.0 * M_PI / 180.0;
   double angle = 0.0, rate = 0.0;
   for (int k = 0; k < 500; ++k) {

@@ -18,6 +18,29 @@ void ExpectRotation(const Eigen::Matrix3d& R) {
   EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
 }
 
+TEST(AttitudeTuning, TheX500sTuningGivesItsGainsAndOtherInertiasScaleThem) {
+  // The X500's inertia, 15/15/5 rad/s, damping 0.7: K_p = J w^2, K_d = 2 zeta w J, K_i = K_p w/10.
+  const AttitudeParams x500 = AttitudeParams::Tuned();
+  EXPECT_DOUBLE_EQ(x500.K_p_Nm_per_rad.x(), 4.8825);  // 0.0217 * 15^2
+  EXPECT_DOUBLE_EQ(x500.K_p_Nm_per_rad.z(), 1.0);     // 0.040 * 5^2
+  EXPECT_DOUBLE_EQ(x500.K_d_Nms_per_rad.y(), 0.4557);  // 2 * 0.7 * 15 * 0.0217
+  EXPECT_DOUBLE_EQ(x500.K_d_Nms_per_rad.z(), 0.28);
+  EXPECT_DOUBLE_EQ(x500.K_i_Nm_per_rad_s.x(), 7.32375);  // 4.8825 * 15 / 10
+  // Twice the inertia: twice the gains (exactly, a power of two); half the bandwidth: K_p / 4.
+  AttitudeTuning heavy;
+  heavy.inertia_kgm2 *= 2.0;
+  EXPECT_EQ(AttitudeParams::Tuned(heavy).K_p_Nm_per_rad, 2.0 * x500.K_p_Nm_per_rad);
+  EXPECT_EQ(AttitudeParams::Tuned(heavy).K_d_Nms_per_rad, 2.0 * x500.K_d_Nms_per_rad);
+  AttitudeTuning slow;
+  slow.bandwidth_radps *= 0.5;
+  EXPECT_EQ(AttitudeParams::Tuned(slow).K_p_Nm_per_rad, 0.25 * x500.K_p_Nm_per_rad);
+  AttitudeTuning bad;
+  bad.inertia_kgm2.z() = 0.0;
+  EXPECT_THAT([&] { AttitudeParams::Tuned(bad); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("inertia_kgm2 = [0.0217, 0.0217, 0]")));
+}
+
 TEST(DesiredRotation, HoverForceGivesLevelAttitudeAtTheHeading) {
   // tau = m G points up (-z): Z_des = -tau/||tau|| = +z, the body's down axis.
   EXPECT_TRUE(DesiredRotation({0, 0, -19.62}, 0.0).isApprox(Eigen::Matrix3d::Identity(), 1e-15));
@@ -93,7 +116,7 @@ TEST(AttitudeController, IntegralAccumulatesAndIsLimitedInTorque) {
 }
 
 TEST(AttitudeController, ThrustIsTheForceAlongTheCurrentThrustAxis) {
-  AttitudeController controller;
+  AttitudeController controller(AttitudeParams::Tuned());
   AttitudeInput in;
   in.q_i_D = Eigen::Quaterniond(Rx(std::numbers::pi / 3));  // tilted 60 degrees
   in.tau_p_i = {0, 0, -20};
@@ -103,7 +126,7 @@ TEST(AttitudeController, ThrustIsTheForceAlongTheCurrentThrustAxis) {
 }
 
 TEST(AttitudeController, NonFiniteInputsGiveASafeCommand) {
-  AttitudeController controller;
+  AttitudeController controller(AttitudeParams::Tuned());
   AttitudeInput in;
   in.tau_p_i = {2, 0, -20};
   in.dt_s = 0.001;

@@ -188,7 +188,7 @@ TEST(CbfQpFilter, AFailedBackendHoldsInsteadOfPassingTheNominalCommand) {
   CbfQpFilter filter(std::make_unique<FailingSolver>());
   const VisualLockingCbf cone = RightAngleCone();
   const FilterResult r = filter.Filter(Request(cone, 5.0, {-1.0, 0.0, 1.0}, {0.1, 0.0, 0.0}));
-  EXPECT_EQ(r.status, FilterStatus::kHold);
+  EXPECT_EQ(r.status, FilterStatus::kFilterFailed);
   EXPECT_EQ(r.u, Eigen::Vector3d::Zero());
   EXPECT_EQ(r.qp_status, solvers::QpStatus::kSolverError);
   EXPECT_THAT(r.message, HasSubstr("failing: always fails"));
@@ -406,7 +406,7 @@ TEST(SafetyFilter, BadInputGivesTheHoldCommandAndSaysWhy) {
   cases.push_back({r, FilterStatus::kInvalidInput, "barrier 'nan' gave h = nan"});
   const ThrowingBarrier throwing;
   r.barrier = &throwing;
-  cases.push_back({r, FilterStatus::kHold, "threw: boom"});
+  cases.push_back({r, FilterStatus::kFilterFailed, "threw: boom"});
 
   for (const Case& c : cases) {
     const FilterResult result = filter.Filter(c.request);

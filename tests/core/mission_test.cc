@@ -92,7 +92,7 @@ TEST_F(MissionTest, TakeOffClimbsBlindUntilTheBaseIsSeen) {
   // THEN it climbs at the box's vertical limit (z-down: -0.1 m/s), unfiltered, in take-off
   EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
   EXPECT_EQ(c.u, Eigen::Vector3d(0.0, 0.0, -0.1));
-  EXPECT_FALSE(c.filtered);
+  EXPECT_FALSE(c.pose_trusted);
   EXPECT_EQ(c.pose_loss, PoseLossResponse::kClimb);  // the log says what it flies
 }
 
@@ -101,7 +101,7 @@ TEST_F(MissionTest, TakeOffCentresOverTheBaseUnderTheVcbfBelowTheTakeOffAltitude
   const MissionCommand& c = mission_.Step(At(0.0, {0.05, 0.0, -0.5}));
   // THEN still take-off: filtered, climbing, moving back over the base (u_x < 0)
   EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
-  EXPECT_TRUE(c.filtered);
+  EXPECT_TRUE(c.pose_trusted);
   ASSERT_TRUE(c.h_v.has_value());
   EXPECT_LT(c.u.z(), 0.0);
   EXPECT_LT(c.u.x(), 0.0);
@@ -236,7 +236,7 @@ TEST_F(MissionTest, LandingAbortsToTheFocusRegionWhenTheTargetIsLost) {
   const MissionCommand& propagated = mission_.Step(obs);
   EXPECT_EQ(propagated.phase, MissionPhase::kLanding);
   EXPECT_EQ(propagated.pose_loss, PoseLossResponse::kPropagated);
-  EXPECT_TRUE(propagated.filtered);
+  EXPECT_TRUE(propagated.pose_trusted);
   EXPECT_GT(propagated.u.z(), 0.0);
   // WHEN it is older than landing_loss_abort_s
   obs.t_s = 1.0 + mission_.params().landing_loss_abort_s + 0.01;
@@ -252,7 +252,7 @@ TEST_F(MissionTest, LandingAbortsToTheFocusRegionWhenTheTargetIsLost) {
   obs.t_s = 1.0 + mission_.params().pose_trust_s + 0.01;
   const MissionCommand& climb = mission_.Step(obs);
   EXPECT_EQ(climb.pose_loss, PoseLossResponse::kClimb);
-  EXPECT_FALSE(climb.filtered);
+  EXPECT_FALSE(climb.pose_trusted);
   EXPECT_EQ(climb.u, Eigen::Vector3d(0.0, 0.0, -0.1));
 }
 
@@ -368,7 +368,7 @@ TEST_F(MissionTest, PoseLossInAscendingFliesOnThePropagatedPoseThenClimbsUpToThe
   obs.t_s = 1.0 + p.pose_timeout_s + 0.01;
   const MissionCommand& propagated = mission_.Step(obs);
   EXPECT_EQ(propagated.pose_loss, PoseLossResponse::kPropagated);
-  EXPECT_TRUE(propagated.filtered);
+  EXPECT_TRUE(propagated.pose_trusted);
   EXPECT_NEAR(propagated.u.x(), 0.1, 1e-9);
   // Past the trust: climb at the box's limit, unfiltered
   obs.t_s = 1.0 + p.pose_trust_s + 0.01;
@@ -430,7 +430,7 @@ TEST_F(MissionTest, TheCeilingBoundsTheFilteredClimbToo) {
   const double edge_x = (altitude - 0.1) * std::tan(25.0 * kDeg) + 0.1;
   const MissionCommand& c = mission_.Step(At(1.0, {edge_x, 0.0, -altitude}));
   // THEN the climb is at most ceiling_gain * 0.02 m = 0.02 m/s (z-down: u_z >= -0.02)
-  EXPECT_TRUE(c.filtered);
+  EXPECT_TRUE(c.pose_trusted);
   EXPECT_NEAR(c.altitude_m, altitude, 1e-12);
   EXPECT_GE(c.u.z(), -0.02 - 1e-12);
   EXPECT_LE(c.u.x(), 0.1);
@@ -730,7 +730,7 @@ TEST(RobustMission, TheVcbfKeepsTheRunningTiltAndTrackingMarginsOnlyWhenAskedTo)
   const MissionCommand c = paper.Step(obs);
   // THEN the paper's condition is -alpha h, and the robust one keeps the window's largest values:
   // -alpha (h - 0.06) + |dh/dp| 0.05
-  ASSERT_TRUE(r.filtered && c.filtered);
+  ASSERT_TRUE(r.pose_trusted && c.pose_trusted);
   const MissionParams& p = robust.params();
   const double h = c.filter.h;
   EXPECT_NEAR(c.filter.bound, -p.alpha_v * h, 1e-12);

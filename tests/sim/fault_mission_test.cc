@@ -41,13 +41,13 @@ void ExpectSafeCommands(const MissionScenario& s, const MissionResult& r) {
     const bool finite = row.u.allFinite() && row.u_nom.allFinite() && row.v_des_i.allFinite() &&
                         row.e_i.allFinite() && row.rotor_speed_radps.allFinite();
     bool safe = finite;
-    if (row.phase == MissionPhase::kTakeOff && !row.filtered) {
+    if (row.phase == MissionPhase::kTakeOff && !row.pose_trusted) {
       safe &= row.u == climb;  // take-off keeps climbing (its pose_loss still reads "hold")
-    } else if (InTheAir(row.phase) && !row.filtered) {
+    } else if (InTheAir(row.phase) && !row.pose_trusted) {
       safe &= (row.pose_loss == PoseLossResponse::kHold && row.u.isZero(0.0)) ||
               (row.pose_loss == PoseLossResponse::kClimb && row.u == climb);
     }
-    if (row.filtered) safe &= row.filter_status != FilterStatus::kUnfiltered;
+    if (row.pose_trusted) safe &= row.filter_status != FilterStatus::kUnfiltered;
     if (!safe && ++unsafe <= 3) {
       ADD_FAILURE() << "t = " << row.t_s << " phase " << core::ToString(row.phase) << " u = "
                     << row.u.transpose() << " pose_loss " << core::ToString(row.pose_loss);
@@ -126,7 +126,7 @@ TEST_P(DropoutBurst, FliesOnThePropagatedPoseAndStillLands) {
       EXPECT_EQ(row.phase, MissionPhase::kTouchdown);
     } else if (phase != MissionPhase::kTakeOff) {
       EXPECT_EQ(row.pose_loss, PoseLossResponse::kPropagated) << "t = " << row.t_s;
-      EXPECT_TRUE(row.filtered) << "t = " << row.t_s;
+      EXPECT_TRUE(row.pose_trusted) << "t = " << row.t_s;
     }
   }
   if (phase == MissionPhase::kLanding) {  // flying on, not yet aborted
@@ -238,9 +238,9 @@ TEST(FailingBackend, FallsBackToAnalyticWithEachEventCounted) {
   EXPECT_EQ(r.filter_events.size(), MissionResult::kMaxFilterEvents);
   int fallback_rows = 0;
   for (const TrajectoryRow& row : r.rows) {
-    if (!row.filtered) continue;
+    if (!row.pose_trusted) continue;
     EXPECT_NE(row.filter_status, FilterStatus::kUnfiltered);
-    EXPECT_NE(row.filter_status, FilterStatus::kHold);
+    EXPECT_NE(row.filter_status, FilterStatus::kFilterFailed);
     if (!row.fallback_used) continue;
     ++fallback_rows;
     // kRelaxed when the problem itself needed relaxing; the answer is the fallback's either way
@@ -270,9 +270,9 @@ TEST(FailingBackend, WithTheFallbackFailingTooTheCommandIsTheHoldCommand) {
   ExpectSafeCommands(s, r);
   int filtered = 0;
   for (const TrajectoryRow& row : r.rows) {
-    if (!row.filtered) continue;
+    if (!row.pose_trusted) continue;
     ++filtered;
-    EXPECT_EQ(row.filter_status, FilterStatus::kHold);
+    EXPECT_EQ(row.filter_status, FilterStatus::kFilterFailed);
     EXPECT_TRUE(row.u.isZero(0.0));  // HoldVelocity of the symmetric box
   }
   EXPECT_GT(filtered, 100);

@@ -35,6 +35,28 @@ TEST(MissionConfig, TheSettingsCarryThePapersValues) {
   EXPECT_NEAR(std::sin(s2.sim.world.target_yaw_rad), 0.65, 0.005);
 }
 
+TEST(MissionConfig, TheTunedAttitudeGainsFollowTheConfiguredInertia) {
+  const auto gains = [](const std::string& yaml) {
+    return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir)
+        .autopilot.flight.attitude;
+  };
+  const core::AttitudeParams x500 = gains("");
+  EXPECT_EQ(x500.K_p_Nm_per_rad, core::AttitudeParams::Tuned().K_p_Nm_per_rad);
+  const core::AttitudeParams heavy =
+      gains("controller: {attitude: {inertia_kgm2: [0.0434, 0.0434, 0.08]}}");
+  EXPECT_EQ(heavy.K_p_Nm_per_rad, 2.0 * x500.K_p_Nm_per_rad);
+  EXPECT_EQ(heavy.K_d_Nms_per_rad, 2.0 * x500.K_d_Nms_per_rad);
+  // Gains given explicitly still win over the derived ones.
+  EXPECT_EQ(gains("controller: {attitude: {inertia_kgm2: [1, 1, 1], K_p_Nm_per_rad: [1, 2, 3]}}")
+                .K_p_Nm_per_rad,
+            Eigen::Vector3d(1, 2, 3));
+  EXPECT_THAT(MissionConfigError("controller: {attitude: {bandwidth_radps: [15, 15, -5]}}"),
+              HasSubstr("test.yaml: controller.attitude.bandwidth_radps = [15, 15, -5]"));
+  EXPECT_THAT(MissionConfigError("controller: {preset: paper, attitude: {damping_ratio: 1}}"),
+              HasSubstr("controller.attitude: inertia_kgm2, bandwidth_radps and damping_ratio "
+                        "tune preset tuned"));
+}
+
 TEST(MissionConfig, BadInputNamesTheKey) {
   EXPECT_THAT(MissionConfigError("mission: {focus_altitude_m: 0.2}"),
               HasSubstr("test.yaml: mission.focus_altitude_m = 0.2: expected a number in [0.35"));

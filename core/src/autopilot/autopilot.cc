@@ -112,7 +112,7 @@ void Autopilot::PositionStep(double t_s) {
   output_.yaw_setpoint_rad =
       WrapAngle(output_.yaw_setpoint_rad + std::clamp(turn, -max_turn, max_turn));
 
-  if (mission_command_.filtered && mission_command_.filter.solve_time_s > position_period_s_) {
+  if (mission_command_.pose_trusted && mission_command_.filter.solve_time_s > position_period_s_) {
     ++output_.overruns;
   }
   last_position_s_ = t_s;

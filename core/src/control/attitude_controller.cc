@@ -8,10 +8,6 @@
 namespace cbfnav::core {
 namespace {
 
-// The X500's nominal inertia, kg m^2: the design point of the tuned gains only.
-constexpr double kNominalJxy = 0.0217;
-constexpr double kNominalJz = 0.040;
-
 bool IsUsableQuaternion(const Eigen::Quaterniond& q) {
   const double n2 = q.coeffs().squaredNorm();
   return q.coeffs().allFinite() && n2 > 0.25 && n2 < 4.0;
@@ -21,17 +17,32 @@ bool IsUsableQuaternion(const Eigen::Quaterniond& q) {
 
 AttitudeParams AttitudeParams::Paper() { return {}; }
 
-AttitudeParams AttitudeParams::Tuned() {
+std::string AttitudeTuning::Validate() const {
+  return config::ParamCheck()
+      .Positive("inertia_kgm2", inertia_kgm2)
+      .Positive("bandwidth_radps", bandwidth_radps)
+      .InRange("damping_ratio", damping_ratio, 0.1, 2.0)
+      .message();
+}
+
+AttitudeParams AttitudeParams::Tuned(const AttitudeTuning& tuning) {
+  if (std::string why = tuning.Validate(); !why.empty()) {
+    throw std::invalid_argument("AttitudeTuning: " + why);
+  }
   AttitudeParams p;
-  const double w_xy = 15.0;  // rad/s
-  const double w_z = 5.0;
-  const double zeta = 0.7;
-  p.K_p_Nm_per_rad = {kNominalJxy * w_xy * w_xy, kNominalJxy * w_xy * w_xy, kNominalJz * w_z * w_z};
-  p.K_d_Nms_per_rad = {2.0 * zeta * w_xy * kNominalJxy, 2.0 * zeta * w_xy * kNominalJxy,
-                       2.0 * zeta * w_z * kNominalJz};
+  const Eigen::Vector3d& J = tuning.inertia_kgm2;
+  const Eigen::Vector3d& w = tuning.bandwidth_radps;
+  const double zeta = tuning.damping_ratio;
+  // Per axis J theta'' = tau: K_p = J w^2 and K_d = 2 zeta w J place the poles at w with damping
+  // zeta. Each product is formed in the order (J w) w and ((2 zeta) w) J, so that the X500's
+  // tuning gives the same doubles as the gains it replaced.
+  for (int i = 0; i < 3; ++i) {
+    p.K_p_Nm_per_rad[i] = J[i] * w[i] * w[i];
+    p.K_d_Nms_per_rad[i] = 2.0 * zeta * w[i] * J[i];
+  }
   // Integral corner a decade below each bandwidth: removes steady torque offsets (CoM offset,
   // motor mismatch) without eating phase margin.
-  p.K_i_Nm_per_rad_s = 0.1 * p.K_p_Nm_per_rad.cwiseProduct(Eigen::Vector3d(w_xy, w_xy, w_z));
+  p.K_i_Nm_per_rad_s = 0.1 * p.K_p_Nm_per_rad.cwiseProduct(w);
   p.integral_band = 0.05;
   return p;
 }

@@ -74,7 +74,7 @@ void CbfQpFilter::DoFilter(const FilterRequest& request, FilterResult* result) {
                       std::string(fallback_->id());
     return;
   }
-  result->status = FilterStatus::kHold;
+  result->status = FilterStatus::kFilterFailed;
   result->u = HoldVelocity(request.u_lo, request.u_hi);
   result->solver_id = {};
   result->message = "backend failed (" + failure + "); holding";

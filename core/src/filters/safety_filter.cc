@@ -107,7 +107,7 @@ std::string_view ToString(FilterStatus status) {
     case FilterStatus::kFiltered: return "filtered";
     case FilterStatus::kRelaxed: return "relaxed";
     case FilterStatus::kFallback: return "fallback";
-    case FilterStatus::kHold: return "hold";
+    case FilterStatus::kFilterFailed: return "hold";
     case FilterStatus::kInvalidInput: return "invalid_input";
     case FilterStatus::kUnfiltered: return "unfiltered";
     case FilterStatus::kRejected: return "rejected";
@@ -120,7 +120,7 @@ Eigen::Vector3d HoldVelocity(const Eigen::Vector3d& lo, const Eigen::Vector3d& h
 }
 
 void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) noexcept {
-  result->status = FilterStatus::kHold;
+  result->status = FilterStatus::kFilterFailed;
   result->qp_status = solvers::QpStatus::kNotSolved;
   result->iterations = 0;
   result->solve_time_s = 0.0;
@@ -176,8 +176,9 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
     // Backends meet the box to their tolerance; clip that away, but refuse real excursions.
     const Eigen::Vector3d clipped = result->u.cwiseMax(request.u_lo).cwiseMin(request.u_hi);
     if (!result->u.allFinite() || (clipped - result->u).lpNorm<Eigen::Infinity>() > kBoxTolerance) {
-      return hold(FilterStatus::kHold, "filter '" + std::string(name()) + "' returned u = " +
-                                           FormatVector(result->u) + " outside the box");
+      return hold(FilterStatus::kFilterFailed, "filter '" + std::string(name()) +
+                                                   "' returned u = " + FormatVector(result->u) +
+                                                   " outside the box");
     }
     result->u = clipped;
     if (ClaimsToEnforceRows(result->status)) {
@@ -191,9 +192,10 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
     }
     SetMargins(result);
   } catch (const std::exception& e) {
-    hold(FilterStatus::kHold, std::string("filter '") + std::string(name()) + "' threw: " + e.what());
+    hold(FilterStatus::kFilterFailed,
+         std::string("filter '") + std::string(name()) + "' threw: " + e.what());
   } catch (...) {
-    hold(FilterStatus::kHold, "filter threw a non-standard exception");
+    hold(FilterStatus::kFilterFailed, "filter threw a non-standard exception");
   }
 }
 

@@ -122,7 +122,7 @@ const MissionCommand& Mission::Step(const MissionObservation& obs) {
   } catch (...) {
     // Nothing here should throw; if it does, hover rather than fly an undefined command.
     command_.u.setZero();
-    command_.filtered = false;
+    command_.pose_trusted = false;
     command_.pose_loss = PoseLossResponse::kHold;
   }
   if (!command_.u.allFinite()) command_.u.setZero();
@@ -150,12 +150,12 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
                              double h_margin, double disturbance_mps) {
   command_.u_nom = u_nom;
   command_.pose_loss = LossResponse(pose, t_s);
-  command_.filtered = command_.pose_loss == PoseLossResponse::kNone ||
+  command_.pose_trusted = command_.pose_loss == PoseLossResponse::kNone ||
                       command_.pose_loss == PoseLossResponse::kPropagated;
   // The ceiling is part of the admissible box: its climb bound shrinks to zero there (z-down:
   // climbing is u_z < 0).
   const double max_climb_mps = MaxClimbSpeed(altitude_m_);
-  if (!command_.filtered) {
+  if (!command_.pose_trusted) {
     // At the ceiling a climb is a hold, and the log says so.
     if (command_.pose_loss == PoseLossResponse::kClimb && max_climb_mps <= 0.0) {
       command_.pose_loss = PoseLossResponse::kHold;
@@ -208,11 +208,11 @@ void Mission::Command(const MissionObservation& obs) {
                      ascending ? TiltMargin(obs.t_s) : 0.0,
                      ascending ? DisturbanceBound(obs.t_s) : 0.0);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
-      if (phase_ == MissionPhase::kTakeOff && !command_.filtered) {
+      if (phase_ == MissionPhase::kTakeOff && !command_.pose_trusted) {
         command_.u = Eigen::Vector3d(0.0, 0.0, -MaxClimbSpeed(altitude_m_));
         command_.pose_loss = PoseLossResponse::kClimb;
       }
-      if (command_.filtered) command_.h_v = command_.filter.h;
+      if (command_.pose_trusted) command_.h_v = command_.filter.h;
       break;
     }
     case MissionPhase::kApproaching:
@@ -228,7 +228,7 @@ void Mission::Command(const MissionObservation& obs) {
       const Eigen::Vector3d u_nom = K.cwiseProduct(goal_F - p_F_D);
       CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, params_.alpha_d, 0.0,
                      params_.robust_margin.descending ? DisturbanceBound(obs.t_s) : 0.0);
-      if (command_.filtered) command_.h_d = command_.filter.h;
+      if (command_.pose_trusted) command_.h_d = command_.filter.h;
       break;
     }
     case MissionPhase::kTouchdown:
@@ -240,7 +240,7 @@ void Mission::Command(const MissionObservation& obs) {
     case MissionPhase::kLanded:
       command_.u.setZero();
       command_.u_nom.setZero();
-      command_.filtered = false;
+      command_.pose_trusted = false;
       command_.pose_loss = PoseLossResponse::kNone;
       command_.thrust_scale = 0.0;
       break;
@@ -271,7 +271,7 @@ void Mission::CommandTouchdown(const MissionObservation& obs) {
   command_.u_nom = Eigen::Vector3d(u_xy.x(), u_xy.y(),
                                    descent_started_ ? params_.touchdown_speed_mps : 0.0);
   command_.u = command_.u_nom;
-  command_.filtered = false;
+  command_.pose_trusted = false;
   command_.pose_loss = PoseLossResponse::kNone;
   DetectContact(obs);
 }
@@ -284,7 +284,7 @@ void Mission::CommandFailsafe(const MissionObservation& obs) {
       failsafe_frame_ == VelocityFrame::kTarget ? HeadingFrame::kTarget : HeadingFrame::kBase;
   command_.u_nom = Eigen::Vector3d(0.0, 0.0, params_.touchdown_speed_mps);
   command_.u = command_.u_nom;
-  command_.filtered = false;
+  command_.pose_trusted = false;
   command_.pose_loss = PoseLossResponse::kHold;
   DetectContact(obs);
 }

@@ -85,6 +85,19 @@ void ReadController(config::YamlFields f, core::FlightControllerParams* p) {
   velocity.RejectUnknownKeys();
   velocity.Check(p->velocity.Validate());
   config::YamlFields attitude = f.Map("attitude");
+  // The tuned gains follow the inertia and bandwidth the file gives (AttitudeParams::Tuned).
+  core::AttitudeTuning tuning;
+  attitude.Vector("inertia_kgm2", tuning.inertia_kgm2);
+  attitude.Vector("bandwidth_radps", tuning.bandwidth_radps);
+  attitude.Number("damping_ratio", &tuning.damping_ratio);
+  if (preset == "tuned") {
+    attitude.Check(tuning.Validate());
+    p->attitude = core::AttitudeParams::Tuned(tuning);
+  } else if (attitude.Has("inertia_kgm2") || attitude.Has("bandwidth_radps") ||
+             attitude.Has("damping_ratio")) {
+    attitude.Problem("", "inertia_kgm2, bandwidth_radps and damping_ratio tune preset tuned, "
+                         "not preset paper");
+  }
   attitude.Vector("K_p_Nm_per_rad", p->attitude.K_p_Nm_per_rad);
   attitude.Vector("K_d_Nms_per_rad", p->attitude.K_d_Nms_per_rad);
   attitude.Vector("K_i_Nm_per_rad_s", p->attitude.K_i_Nm_per_rad_s);

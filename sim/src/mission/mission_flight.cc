@@ -103,7 +103,7 @@ void RecordFilterEvent(const TrajectoryRow& row, const core::FilterResult& filte
                        MissionResult* result) {
   if (filter.fallback_used) {
     ++result->fallback_events;
-  } else if (filter.status == core::FilterStatus::kHold) {
+  } else if (filter.status == core::FilterStatus::kFilterFailed) {
     ++result->backend_hold_events;
   } else {
     return;
@@ -231,7 +231,7 @@ void MissionFlight::RecordPositionStep(const core::AutopilotOutput& out) {
   if (command.phase == MissionPhase::kApproaching || command.phase == MissionPhase::kLanding) {
     KeepMin(&result_->min_h_d, phase, row.h_d_true);
   }
-  if (command.filtered) {
+  if (command.pose_trusted) {
     solve_times_.push_back(row.solve_time_s);
     ++result_->filter_status_counts[std::string(core::ToString(row.filter_status))];
     ++result_->qp_status_counts[std::string(solvers::ToString(row.qp_status))];

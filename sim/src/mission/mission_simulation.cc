@@ -31,7 +31,7 @@ TrajectoryRow OnboardRow(double t_s, const core::Autopilot& autopilot,
   row.dcbf = autopilot.mission().dcbf_params();
   row.kappa_hat_N = out.velocity.kappa_hat_N;
   row.m_hat_kg = out.velocity.m_hat_kg;
-  row.filtered = command.filtered;
+  row.pose_trusted = command.pose_trusted;
   row.filter_status = command.filter.status;
   row.qp_status = command.filter.qp_status;
   row.fallback_used = command.filter.fallback_used;

@@ -9,6 +9,10 @@ namespace cbfnav::core {
 
 /// Gains and limits of the adaptive velocity tracker (eq. pos_control, kappa, hatM). Forces in N,
 /// in a z-down level frame i (W or T). See docs/deviations.md, "Plant and controllers".
+/// The rule for every controller's params: the struct's defaults are the paper's values (Paper()
+/// returns them), Tuned() is the set cbfnav flies, and a controller takes its params explicitly,
+/// so that neither set is picked silently (AutopilotParams and the mission file's
+/// controller.preset name Tuned()).
 struct AdaptiveVelocityParams {
   /// K_v of eq. (pos_control), diagonal, N s/m. Not given by the paper: a horizontal velocity
   /// bandwidth K_v/m of 6 rad/s on the 2 kg X500 (8.6 rad/s 30% lighter, still below the 15 rad/s
@@ -82,8 +86,8 @@ struct VelocityCommand {
 class AdaptiveVelocityController {
  public:
   /// Throws std::invalid_argument when params.Validate() fails.
-  explicit AdaptiveVelocityController(const AdaptiveVelocityParams& params =
-                                          AdaptiveVelocityParams::Tuned());
+  /// No default: the gains flown are named (Paper() or Tuned(); see AdaptiveVelocityParams).
+  explicit AdaptiveVelocityController(const AdaptiveVelocityParams& params);
 
   /// v_i: measured velocity in frame i, v_des_i: desired velocity (eq. des_vel), m/s; dt_s: time
   /// since the previous step, s.

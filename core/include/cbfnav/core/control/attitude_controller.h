@@ -9,6 +9,19 @@
 
 namespace cbfnav::core {
 
+/// What the tuned attitude gains are derived from: the inertia the controller assumes and the
+/// closed loop asked of it, per body axis (roll, pitch, yaw).
+struct AttitudeTuning {
+  /// Principal inertia, kg m^2: the X500's nominal, as configs/plant/x500.yaml.
+  Eigen::Vector3d inertia_kgm2{0.0217, 0.0217, 0.040};
+  /// Closed-loop bandwidth w, rad/s: roll and pitch well above the velocity loop's, yaw slower.
+  Eigen::Vector3d bandwidth_radps{15.0, 15.0, 5.0};
+  double damping_ratio = 0.7;
+
+  /// Empty when valid, otherwise the first field out of range, its value and the range.
+  std::string Validate() const;
+};
+
 /// Gains of the attitude PID of eq. (att_control), diagonal, per body axis (roll, pitch, yaw).
 struct AttitudeParams {
   Eigen::Vector3d K_p_Nm_per_rad{0.1, 0.1, 0.1};
@@ -29,9 +42,11 @@ struct AttitudeParams {
   /// (J_xx = 0.0217 kg m^2) an attitude bandwidth of sqrt(0.1 / 0.0217) = 2.1 rad/s at a damping
   /// ratio of 0.32: slower than the velocity loop it serves (see docs/deviations.md).
   static AttitudeParams Paper();
-  /// Roll/pitch bandwidth 15 rad/s, yaw 5 rad/s, damping ratio 0.7 on the X500's nominal
-  /// inertia: K_p = J w^2, K_d = 2 zeta w J, K_i = K_p w / 10, integrating within 0.05 (3 deg).
-  static AttitudeParams Tuned();
+  /// The gains that give inertia J the bandwidth w and damping ratio zeta of `tuning`:
+  /// K_p = J w^2, K_d = 2 zeta w J, K_i = K_p w / 10, integrating within 0.05 (3 deg). The
+  /// default tuning (the X500: roll/pitch 15 rad/s, yaw 5 rad/s, zeta 0.7) is what cbfnav flies.
+  /// Throws std::invalid_argument when tuning.Validate() fails.
+  static AttitudeParams Tuned(const AttitudeTuning& tuning = AttitudeTuning{});
 
   /// Empty when valid, otherwise the first field out of range, its value and the range.
   std::string Validate() const;
@@ -88,7 +103,8 @@ struct AttitudeCommand {
 class AttitudeController {
  public:
   /// Throws std::invalid_argument when params.Validate() fails.
-  explicit AttitudeController(const AttitudeParams& params = AttitudeParams::Tuned());
+  /// No default: the gains flown are named (Paper() or Tuned(); see AdaptiveVelocityParams).
+  explicit AttitudeController(const AttitudeParams& params);
 
   AttitudeCommand Step(const AttitudeInput& input) noexcept;
 

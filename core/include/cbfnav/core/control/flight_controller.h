@@ -47,7 +47,8 @@ class FlightController {
  public:
   /// Throws std::invalid_argument when a part's params are invalid, or when the velocity loop
   /// may ask more thrust than the mixer's rotors can give (velocity.max_thrust_N > 4 f_max).
-  explicit FlightController(const FlightControllerParams& params = FlightControllerParams::Tuned());
+  /// No default: the gains flown are named (Paper() or Tuned(); see AdaptiveVelocityParams).
+  explicit FlightController(const FlightControllerParams& params);
 
   /// The three stages at one rate.
   FlightCommand Step(const InertialState& state_i, const FlightSetpoint& setpoint,

@@ -75,7 +75,10 @@ enum class FilterStatus {
   kFiltered,      ///< u satisfies every CBF row within the box
   kRelaxed,       ///< some row cannot hold in the box: it was lowered to its sup over the box
   kFallback,      ///< the primary backend failed; u is the fallback backend's answer
-  kHold,          ///< every backend failed: u is the hold command (zero velocity, clipped to U)
+  /// No backend gave a usable u (every one failed, or the plug-in threw or left the box): u is
+  /// the hold command (zero velocity, clipped to U). Logged "hold" as before; not to be confused
+  /// with PoseLossResponse::kHold, the mission's answer to a lost pose.
+  kFilterFailed,
   kInvalidInput,  ///< the request or the barrier's value was not usable: u is the hold command
   kUnfiltered,    ///< a comparison filter that does not enforce the barrier (passthrough)
   /// The plug-in claimed to enforce its rows but its u breaks one (beyond the tolerance it
@@ -101,7 +104,7 @@ struct FilterRow {
 /// as before; Filter() sets them from rows[0] after the plug-in returns.
 struct FilterResult {
   Eigen::Vector3d u = Eigen::Vector3d::Zero();  ///< the safe velocity, m/s
-  FilterStatus status = FilterStatus::kHold;
+  FilterStatus status = FilterStatus::kFilterFailed;
   double h = 0.0;                               ///< barrier value at the request's p
   /// The CBF condition as a row: constraint_row . u >= bound, constraint_row = s dh/dp.
   Eigen::Vector3d constraint_row = Eigen::Vector3d::Zero();

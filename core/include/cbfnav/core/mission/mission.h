@@ -77,8 +77,11 @@ struct MissionCommand {
   double yaw_des_rad = 0.0;  ///< desired yaw of D about the heading frame's z axis
   double thrust_scale = 1.0; ///< 1 in flight; ramps to 0 after touchdown contact
   PoseLossResponse pose_loss = PoseLossResponse::kNone;
-  bool filtered = false;     ///< u came from the safety filter (a usable pose and a barrier)
-  FilterResult filter;       ///< the filter's diagnostics when `filtered`
+  /// The pose was fresh, or its IMU-propagated estimate still trusted (pose_loss kNone or
+  /// kPropagated), so u went through the safety filter: true even when the filter held (its
+  /// status says so), false while the pose-loss policy holds, climbs or descends in place.
+  bool pose_trusted = false;
+  FilterResult filter;       ///< the filter's diagnostics when `pose_trusted`
   std::optional<double> h_v; ///< VCBF value this step, when evaluated
   std::optional<double> h_d; ///< DCBF value this step, when evaluated
   double altitude_m = 0.0;   ///< the altitude the ceiling used, m

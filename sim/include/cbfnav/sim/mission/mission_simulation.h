@@ -63,8 +63,8 @@ struct TrajectoryRow {
   double h_v_true = 0.0, h_d_true = 0.0;            ///< of the true state
   core::DescendingCbfParams dcbf;
   double kappa_hat_N = 0.0, m_hat_kg = 0.0;
-  bool filtered = false;
-  core::FilterStatus filter_status = core::FilterStatus::kHold;
+  bool pose_trusted = false;  ///< MissionCommand::pose_trusted (trajectory.csv's `filtered`)
+  core::FilterStatus filter_status = core::FilterStatus::kFilterFailed;
   solvers::QpStatus qp_status = solvers::QpStatus::kNotSolved;
   bool fallback_used = false;  ///< the primary backend failed, u is the fallback's answer
   double solve_time_s = 0.0;
@@ -85,7 +85,7 @@ TrajectoryRow OnboardRow(double t_s, const core::Autopilot& autopilot,
 struct FilterEvent {
   double t_s = 0.0;
   core::MissionPhase phase = core::MissionPhase::kTakeOff;
-  core::FilterStatus status = core::FilterStatus::kHold;
+  core::FilterStatus status = core::FilterStatus::kFilterFailed;
   solvers::QpStatus qp_status = solvers::QpStatus::kNotSolved;  ///< the last backend's
   std::string message;  ///< the filter's, naming the failed backend and why
 };
