@@ -62,8 +62,9 @@ Eigen::Vector4d SafeRotorSpeeds(const RotorCommand& mixed, const Eigen::Vector4d
 /// The drone's onboard software, as the paper's block diagram (Fig. 4) draws it: relative
 /// navigation from the markers and the IMU, the switched-CBF mission and its safety filter, the
 /// adaptive velocity tracker at the position rate, and the attitude PID and mixer at the IMU
-/// rate (one FlightController, the stack the closed-loop tests fly). Middleware-free: a simulator, a ROS 2 node or a MAVLink bridge feeds it IMU samples and
-/// pose measurements and calls Step() at the attitude rate. No allocation per step, never throws.
+/// rate (one FlightController, the stack the closed-loop tests fly). Middleware-free: a
+/// simulator, a ROS 2 node or a MAVLink bridge feeds it IMU samples and pose measurements and
+/// calls Step() at the attitude rate. No allocation per step, never throws.
 class Autopilot {
  public:
   /// Throws std::invalid_argument when a part's params are invalid (FlightController's checks
