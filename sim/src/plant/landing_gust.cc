@@ -3,12 +3,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "cbfnav/core/common/param_check.h"
+#include "cbfnav/config/param_check.h"
 
 namespace cbfnav::sim {
 
 std::string LandingGustParams::Validate() const {
-  return core::ParamCheck()
+  return config::ParamCheck()
       .InRange("peak_speed_mps", peak_speed_mps, 0.0, 30.0)
       .InRange("duration_s", duration_s, 0.1, 20.0)
       .InRange("delay_s", delay_s, 0.0, 60.0)
