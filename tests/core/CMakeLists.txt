@@ -1,5 +1,6 @@
 # Tests of cbfnav_core, one executable per area.
 cbfnav_add_test(barriers_test SOURCES barriers_test.cc LIBS cbfnav::core)
+cbfnav_add_test(rect_fov_test SOURCES rect_fov_test.cc LIBS cbfnav::core)
 cbfnav_add_test(filters_test SOURCES filters_test.cc LIBS cbfnav::core)
 cbfnav_add_test(filter_allocation_test SOURCES filter_allocation_test.cc LIBS cbfnav::core)
 cbfnav_add_test(mission_test SOURCES mission_test.cc LIBS cbfnav::core)

@@ -397,13 +397,13 @@ TEST(SafetyFilter, BadInputGivesTheHoldCommandAndSaysWhy) {
   r.extra_rows.clear();
   for (int i = 0; i < kMaxFilterRows; ++i) r.extra_rows.push_back({Eigen::Vector3d::UnitX(), -1.0});
   cases.push_back({r, FilterStatus::kInvalidInput,
-                   "the barrier's row and 16 extra rows exceed kMaxFilterRows = 16"});
+                   "the barrier's 1 rows (at most 16) and 16 extra rows exceed kMaxFilterRows = 16"});
   r.extra_rows.clear();
   r.barrier = nullptr;
   cases.push_back({r, FilterStatus::kInvalidInput, "no barrier function given (and no extra rows)"});
   const NanBarrier nan_barrier;
   r.barrier = &nan_barrier;
-  cases.push_back({r, FilterStatus::kInvalidInput, "barrier 'nan' gave h = nan"});
+  cases.push_back({r, FilterStatus::kInvalidInput, "barrier 'nan' row 0 gave h = nan"});
   const ThrowingBarrier throwing;
   r.barrier = &throwing;
   cases.push_back({r, FilterStatus::kHold, "threw: boom"});

@@ -18,6 +18,9 @@ target_compile_definitions(navigation_flight_test PRIVATE CBFNAV_SOURCE_DIR="${P
 # Barriers by name: a test's own barriers registered and flown by config (issue 11).
 cbfnav_add_test(barrier_by_name_test SOURCES barrier_by_name_test.cc LIBS cbfnav::sim)
 target_compile_definitions(barrier_by_name_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The rectangular field-of-view barrier flown in setting 1 (issue 13).
+cbfnav_add_test(rect_fov_flight_test SOURCES rect_fov_flight_test.cc LIBS cbfnav::sim)
+target_compile_definitions(rect_fov_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Far targets: reachable ones land, the others return to the base (issue 10).
 cbfnav_add_test(far_target_test SOURCES far_target_test.cc LIBS cbfnav::sim TIMEOUT 600)
 target_compile_definitions(far_target_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,9 +1,7 @@
 // Barriers chosen by name in the mission file (issue 11): barriers that exist only in this test
 // are registered, named in the mission file, and flown in the paper's setting 1.
 #include <atomic>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -71,25 +69,6 @@ const bool kRegistered = [] {
   return true;
 }();
 
-std::string Setting1Text() {
-  std::ifstream file(kConfigsDir + "/setting1.yaml");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-// setting1.yaml with `lines` added to its mission section, ideal sensing, analytic backend.
-MissionScenario Setting1With(const std::string& lines) {
-  std::string text = Setting1Text();
-  const std::size_t mission = text.find("\nmission:\n");
-  EXPECT_NE(mission, std::string::npos);
-  text.insert(mission + std::string("\nmission:\n").size(), lines);
-  MissionScenario s = ParseMissionScenario(text, "setting1+barriers.yaml", kConfigsDir);
-  s.sensing = Sensing::kIdeal;
-  s.filter_options.backend = "analytic";
-  return s;
-}
-
 TEST(BarrierByName, TheMissionFileNamesBarriersThatOnlyThisTestKnows) {
   ASSERT_TRUE(kRegistered);
   const MissionScenario builtin = Setting1With("");
@@ -136,7 +115,7 @@ TEST(BarrierByName, BadNamesAndParametersAreConfigErrors) {
   ASSERT_TRUE(kRegistered);
   EXPECT_THAT(MissionConfigError("mission:\n  ascending_barrier: cone\n"),
               HasSubstr("test.yaml: mission.ascending_barrier = 'cone': unknown barrier 'cone'; "
-                        "known: visual_locking, descending, test_counting_cone, "
+                        "known: visual_locking, descending, rect_fov, test_counting_cone, "
                         "test_counting_funnel"));
   EXPECT_THAT(MissionConfigError("mission:\n  descending_barrier: descending\n"
                                  "  descending_barrier_params: {K4: 1}\n"),

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +23,23 @@ inline std::string MissionConfigError(const std::string& yaml) {
     return e.what();
   }
   return "no error";
+}
+
+/// setting1.yaml with `lines` added to its mission section, flown with ideal sensing and the
+/// analytic backend.
+inline MissionScenario Setting1With(const std::string& lines) {
+  std::ifstream file(kConfigsDir + "/setting1.yaml");
+  std::ostringstream buffer;
+  buffer << file.rdbuf();
+  std::string text = buffer.str();
+  const std::string section = "\nmission:\n";
+  const std::size_t mission = text.find(section);
+  if (mission == std::string::npos) throw std::logic_error("setting1.yaml has no mission section");
+  text.insert(mission + section.size(), lines);
+  MissionScenario s = ParseMissionScenario(text, "setting1+test.yaml", kConfigsDir);
+  s.sensing = Sensing::kIdeal;
+  s.filter_options.backend = "analytic";
+  return s;
 }
 
 }  // namespace cbfnav::sim

@@ -84,6 +84,9 @@ void Autopilot::PositionStep(double t_s) {
   // the axis, so only the z axes' angle counts), and the tracker's error against the last
   // command, in the frame that command was flown in.
   obs.tilt_deviation_rad = std::acos(std::clamp(R_Dbar_D(2, 2), -1.0, 1.0));
+  // A barrier of the camera's view uses the camera's true attitude and rate (docs/rect_fov.md).
+  obs.R_D_Dbar = R_Dbar_D.transpose();
+  obs.omega_D = imu_N.omega_D;
   if (started_) {
     obs.tracking_error_mps =
         (navigator_.StateIn(output_.frame).v_i - output_.v_des_i).norm();

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "cbfnav/core/barriers/descending_cbf.h"
+#include "cbfnav/core/barriers/rect_fov_cbf.h"
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
 
 namespace cbfnav::core {
@@ -29,6 +30,28 @@ std::unique_ptr<BarrierFunction> MakeDescending(ParameterReader& reader) {
   return std::make_unique<DescendingCbf>(p);
 }
 
+std::unique_ptr<BarrierFunction> MakeRectFov(ParameterReader& reader) {
+  RectFovCbfParams p;
+  constexpr double kRight = std::numbers::pi / 2.0;
+  reader.Vector3("p_D_C", &p.p_D_C);
+  reader.Scalar("half_angle_x_rad", &p.half_angle_x_rad, 1e-6, kRight - 1e-6);
+  reader.Scalar("half_angle_y_rad", &p.half_angle_y_rad, 1e-6, kRight - 1e-6);
+  reader.Scalar("angle_margin_rad", &p.angle_margin_rad, 0.0, kRight);
+  reader.Scalar("x_min_m", &p.x_min_m, -100.0, 100.0);
+  reader.Scalar("x_max_m", &p.x_max_m, -100.0, 100.0);
+  reader.Scalar("y_min_m", &p.y_min_m, -100.0, 100.0);
+  reader.Scalar("y_max_m", &p.y_max_m, -100.0, 100.0);
+  // Switches as 0 or 1 (a ParameterMap holds numbers).
+  double true_attitude = p.true_attitude ? 1.0 : 0.0;
+  double body_rate = p.body_rate ? 1.0 : 0.0;
+  reader.Scalar("true_attitude", &true_attitude, 0.0, 1.0);
+  reader.Scalar("body_rate", &body_rate, 0.0, 1.0);
+  p.true_attitude = true_attitude >= 0.5;
+  p.body_rate = body_rate >= 0.5;
+  reader.RejectUnknownKeys();
+  return std::make_unique<RectFovCbf>(p);
+}
+
 struct BarrierEntry {
   std::string_view name;
   std::unique_ptr<BarrierFunction> (*make)(ParameterReader&);
@@ -38,6 +61,7 @@ struct BarrierEntry {
 constexpr BarrierEntry kBarriers[] = {
     {"visual_locking", &MakeVisualLocking},  // eq. (vcbf)
     {"descending", &MakeDescending},         // eq. (dcbf)
+    {"rect_fov", &MakeRectFov},              // docs/rect_fov.md
 };
 
 // The barriers added at run time (RegisterBarrier), after the table's.

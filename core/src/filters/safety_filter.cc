@@ -18,9 +18,19 @@ std::string ValidateRequest(const FilterRequest& request) {
   if (request.barrier == nullptr && request.extra_rows.empty()) {
     return "no barrier function given (and no extra rows)";
   }
-  if (request.barrier != nullptr && request.extra_rows.full()) {
-    return "the barrier's row and " + std::to_string(request.extra_rows.size()) +
-           " extra rows exceed kMaxFilterRows = " + std::to_string(kMaxFilterRows);
+  if (request.barrier != nullptr) {
+    const int barrier_rows = request.barrier->num_rows();
+    if (barrier_rows < 1 || barrier_rows > kMaxBarrierRows ||
+        barrier_rows + request.extra_rows.size() > kMaxFilterRows) {
+      return "the barrier's " + std::to_string(barrier_rows) + " rows (at most " +
+             std::to_string(kMaxBarrierRows) + ") and " +
+             std::to_string(request.extra_rows.size()) + " extra rows exceed kMaxFilterRows = " +
+             std::to_string(kMaxFilterRows);
+    }
+  }
+  if (!request.context.R_B_F.allFinite() || !request.context.R_D_B.allFinite() ||
+      !request.context.omega_D.allFinite()) {
+    return "the barrier context (R_B_F, R_D_B, omega_D) is not finite";
   }
   if (!(std::isfinite(request.alpha) && request.alpha >= 0.0)) {
     return "alpha = " + FormatNumber(request.alpha) + " must be finite and >= 0";
@@ -153,18 +163,26 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
       return hold(FilterStatus::kInvalidInput, std::move(why));
     }
     if (request.barrier != nullptr) {
-      const BarrierEvaluation eval = request.barrier->Evaluate(request.p);
-      if (!std::isfinite(eval.h) || !eval.dh_dp.allFinite()) {
-        return hold(FilterStatus::kInvalidInput,
-                    "barrier '" + std::string(request.barrier->name()) + "' gave h = " +
-                        FormatNumber(eval.h) + ", dh/dp = " + FormatVector(eval.dh_dp) +
-                        " at p = " + FormatVector(request.p));
+      const double s = request.barrier->kinematics_sign();
+      request.barrier->EvaluateRows(request.p, request.context, &barrier_rows_);
+      for (int i = 0; i < barrier_rows_.size; ++i) {
+        const BarrierRow& eval = barrier_rows_.rows[i];
+        if (!std::isfinite(eval.h) || !eval.dh_dp.allFinite() || !std::isfinite(eval.drift) ||
+            !(eval.margin_scale >= 0.0 && std::isfinite(eval.margin_scale))) {
+          return hold(FilterStatus::kInvalidInput,
+                      "barrier '" + std::string(request.barrier->name()) + "' row " +
+                          std::to_string(i) + " gave h = " + FormatNumber(eval.h) +
+                          ", dh/dp = " + FormatVector(eval.dh_dp) + ", drift = " +
+                          FormatNumber(eval.drift) + ", margin scale = " +
+                          FormatNumber(eval.margin_scale) + " at p = " + FormatVector(request.p));
+        }
+        result->h = i == 0 ? eval.h : std::min(result->h, eval.h);
+        // The robust form of the condition (FilterRequest::h_margin, disturbance_mps), less the
+        // part of h' that u does not move.
+        const double bound = -request.alpha * (eval.h - request.h_margin * eval.margin_scale) +
+                             eval.dh_dp.norm() * request.disturbance_mps - eval.drift;
+        result->rows.push_back({s * eval.dh_dp, bound, bound, 0.0});
       }
-      result->h = eval.h;
-      // The robust form of the condition (FilterRequest::h_margin, disturbance_mps).
-      const double bound = -request.alpha * (eval.h - request.h_margin) +
-                           eval.dh_dp.norm() * request.disturbance_mps;
-      result->rows.push_back({request.barrier->kinematics_sign() * eval.dh_dp, bound, bound, 0.0});
     }
     for (const CbfRow& extra : request.extra_rows) {
       result->rows.push_back({extra.row, extra.bound, extra.bound, 0.0});

@@ -36,6 +36,7 @@ Mission::Mission(const MissionParams& params, std::unique_ptr<SafetyFilter> filt
   }
   if (filter_ == nullptr) throw std::invalid_argument("mission: no safety filter given");
   ascending_barrier_ = MakeAscendingBarrier(params_);
+  takeoff_barrier_ = MakeTakeOffBarrier(params_, *ascending_barrier_);
   descending_barrier_ = MakeDescendingBarrier(params_);
   switches_.reserve(kSwitchLogCapacity);
   Reset();
@@ -146,8 +147,9 @@ double Mission::DisturbanceBound(double t_s) const {
 
 void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
                              const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
-                             const Eigen::Vector3d& barrier_argument, double alpha,
-                             double h_margin, double disturbance_mps) {
+                             const Eigen::Vector3d& barrier_argument,
+                             const BarrierContext& context, double alpha, double h_margin,
+                             double disturbance_mps) {
   command_.u_nom = u_nom;
   command_.pose_loss = LossResponse(pose, t_s);
   command_.filtered = command_.pose_loss == PoseLossResponse::kNone ||
@@ -167,6 +169,7 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
   }
   FilterRequest request;
   request.barrier = &barrier;
+  request.context = context;
   request.alpha = alpha;
   request.h_margin = h_margin;
   request.disturbance_mps = disturbance_mps;
@@ -204,7 +207,16 @@ void Mission::Command(const MissionObservation& obs) {
       // Only while ascending: in take-off the base's array fills the view, the VCBF is far
       // below zero, and the margin would only make its condition infeasible for longer.
       const bool ascending = phase_ == MissionPhase::kAscending;
-      CommandInFrame(obs.base, obs.t_s, u_nom, *ascending_barrier_, p_D_W, params_.alpha_v,
+      // The camera's true attitude and rate, and W's axes to place the base's corners.
+      BarrierContext context;
+      if (base_known) context.R_B_F = obs.base->pose.R_D_F();
+      context.R_D_B = obs.R_D_Dbar;
+      context.omega_D = obs.omega_D;
+      const BarrierFunction& barrier = !ascending && takeoff_barrier_ != nullptr
+                                           ? *takeoff_barrier_
+                                           : *ascending_barrier_;
+      CommandInFrame(obs.base, obs.t_s, u_nom, barrier, p_D_W, context,
+                     params_.alpha_v,
                      ascending ? TiltMargin(obs.t_s) : 0.0,
                      ascending ? DisturbanceBound(obs.t_s) : 0.0);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
@@ -226,7 +238,8 @@ void Mission::Command(const MissionObservation& obs) {
       // attractive form toward the goal above the site (docs/deviations.md).
       const Eigen::Vector3d goal_F(0.0, 0.0, -dcbf_params_.K3);
       const Eigen::Vector3d u_nom = K.cwiseProduct(goal_F - p_F_D);
-      CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, params_.alpha_d, 0.0,
+      CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, BarrierContext{},
+                     params_.alpha_d, 0.0,
                      params_.robust_margin.descending ? DisturbanceBound(obs.t_s) : 0.0);
       if (command_.filtered) command_.h_d = command_.filter.h;
       break;

@@ -9,6 +9,15 @@ namespace cbfnav::core {
 
 std::unique_ptr<BarrierFunction> MakeAscendingBarrier(const MissionParams& params) {
   ParameterMap barrier_params = params.ascending_barrier_params;
+  if (params.ascending_barrier == "rect_fov") {
+    // One camera position for every barrier of the camera's view.
+    if (barrier_params.contains("p_D_C")) {
+      throw std::invalid_argument(
+          "ascending_barrier_params.p_D_C: the rect_fov barrier's camera is the mission's p_D_C");
+    }
+    const Eigen::Vector3d& p_D_C = params.vcbf.p_D_C;
+    barrier_params["p_D_C"] = {p_D_C.x(), p_D_C.y(), p_D_C.z()};
+  }
   if (params.ascending_barrier == "visual_locking") {
     // One cone for the barrier, the reachability check and the switching guard.
     for (const char* key : {"p_D_C", "theta_f_rad"}) {
@@ -25,6 +34,15 @@ std::unique_ptr<BarrierFunction> MakeAscendingBarrier(const MissionParams& param
                                std::vector<double>{params.vcbf.min_horizontal_distance_m});
   }
   return MakeBarrier(params.ascending_barrier, barrier_params);
+}
+
+std::unique_ptr<BarrierFunction> MakeTakeOffBarrier(const MissionParams& params,
+                                                    const BarrierFunction& ascending) {
+  if (ascending.num_rows() == 1) return nullptr;
+  MissionParams cone = params;
+  cone.ascending_barrier = "visual_locking";
+  cone.ascending_barrier_params.clear();
+  return MakeAscendingBarrier(cone);
 }
 
 std::unique_ptr<BarrierFunction> MakeDescendingBarrier(const MissionParams& params) {

@@ -128,6 +128,19 @@ void RecordMarkersOut(const MarkerVisibility& visibility, const Eigen::Isometry3
   }
 }
 
+// The barrier's value at the true state: the smallest of its rows, with the true body frame for
+// the camera's (camera axes are body axes) and R_D^W to place what is fixed in W.
+double TrueValue(const core::BarrierFunction& barrier, const Eigen::Vector3d& p_D_W,
+                 const Eigen::Matrix3d& R_D_W) {
+  core::BarrierContext context;
+  context.R_B_F = R_D_W;
+  core::BarrierRows rows;
+  barrier.EvaluateRows(p_D_W, context, &rows);
+  double h = rows.rows[0].h;
+  for (int i = 1; i < rows.size; ++i) h = std::min(h, rows.rows[i].h);
+  return h;
+}
+
 // How a mission that ended at rest ended: on the site it was landing on, or elsewhere.
 std::string LandingOutcome(const core::Mission& mission, const MissionResult& result,
                            const QuadrotorPlant& plant) {
@@ -208,7 +221,7 @@ void MissionFlight::RecordPositionStep(const core::AutopilotOutput& out) {
   row.p_T_D_true = world_.ToTarget(truth.p_W_D);
   row.p_D_W_true = -(truth.q_W_D.conjugate() * truth.p_W_D);
   row.v_W_true = truth.v_W;
-  row.h_v_true = true_vcbf_->Evaluate(row.p_D_W_true).h;
+  row.h_v_true = TrueValue(*true_vcbf_, row.p_D_W_true, truth.q_W_D.conjugate().toRotationMatrix());
   true_dcbf_->SetSwitchingParams(autopilot_.mission().dcbf_params());
   // The DCBF's argument is the drone in the landing site's frame: T, or W on return.
   row.h_d_true = true_dcbf_

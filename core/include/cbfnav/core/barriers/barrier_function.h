@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -12,6 +13,39 @@ struct DescendingCbfParams;  // descending_cbf.h
 struct BarrierEvaluation {
   double h = 0.0;                                    ///< > 0 safe, 0 on the boundary
   Eigen::Vector3d dh_dp = Eigen::Vector3d::Zero();   ///< gradient with respect to p
+};
+
+/// What a barrier of the camera's view needs beyond its argument p, which is given in the
+/// mission's velocity frame B (the smoothed body frame Dbar while ascending). The defaults make
+/// the camera's axes B's and F's axes B's, with no rotation: what the paper assumes.
+struct BarrierContext {
+  /// The argument frame F's axes seen from B (R_B^F): places points fixed in F, e.g. a layout's
+  /// corners, around the argument p = p_B^F.
+  Eigen::Matrix3d R_B_F = Eigen::Matrix3d::Identity();
+  /// The body's (and the camera's: camera axes are body axes) actual attitude seen from B, R_D^B.
+  Eigen::Matrix3d R_D_B = Eigen::Matrix3d::Identity();
+  /// The measured body rate in D, rad/s: the camera turns, and what it sees moves by -omega x p.
+  Eigen::Vector3d omega_D = Eigen::Vector3d::Zero();
+};
+
+/// One condition of a barrier: h_i' = dh_dp . p' + drift, with p' = s u the argument's
+/// kinematics and drift the part of h_i' that does not depend on u (the camera's rotation).
+struct BarrierRow {
+  double h = 0.0;
+  Eigen::Vector3d dh_dp = Eigen::Vector3d::Zero();
+  double drift = 0.0;
+  /// What a robust margin of 1 rad of attitude is in h_i's units (FilterRequest::h_margin is an
+  /// angle): 1 for an angular barrier, the point's range in m for a metric one.
+  double margin_scale = 1.0;
+};
+
+/// The most rows one barrier gives (four image edges for each of four layout corners).
+inline constexpr int kMaxBarrierRows = 16;
+
+/// A barrier's rows, in fixed storage (no allocation in a control step).
+struct BarrierRows {
+  std::array<BarrierRow, kMaxBarrierRows> rows{};
+  int size = 0;
 };
 
 /// A control barrier function h(p) of a 3-D position-like argument p, for the kinematics
@@ -30,6 +64,19 @@ class BarrierFunction {
 
   /// h and dh/dp at p.
   virtual BarrierEvaluation Evaluate(const Eigen::Vector3d& p) const = 0;
+
+  /// How many rows EvaluateRows gives: 1 for a barrier of one condition (the default).
+  virtual int num_rows() const { return 1; }
+
+  /// Every condition of the barrier at p in `context`, into rows->rows[0 .. num_rows()). The
+  /// default is Evaluate(p) as one row, without drift: the context is the paper's. A barrier of
+  /// several rows is safe while every row is >= 0; Evaluate() then gives the smallest.
+  virtual void EvaluateRows(const Eigen::Vector3d& p, const BarrierContext& /*context*/,
+                            BarrierRows* rows) const {
+    const BarrierEvaluation eval = Evaluate(p);
+    rows->rows[0] = {eval.h, eval.dh_dp, 0.0, 1.0};
+    rows->size = 1;
+  }
 
   /// s in p' = s u: +1 when p is the drone's own position in a fixed frame, -1 when p is a fixed
   /// frame's origin seen from the drone.

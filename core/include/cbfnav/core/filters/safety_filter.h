@@ -54,8 +54,12 @@ struct CbfRow {
 /// velocity box U, and any further CBF rows. Velocities are in the barrier's velocity frame (body
 /// D for the visual-locking CBF, target T for the descending CBF), m/s.
 struct FilterRequest {
-  /// The barrier whose condition is row 0; may be null when extra_rows holds every row.
+  /// The barrier whose conditions are the first rows (BarrierFunction::EvaluateRows: one for
+  /// the paper's barriers); may be null when extra_rows holds every row.
   const BarrierFunction* barrier = nullptr;
+  /// The camera's attitude and rate, for a barrier of the camera's view (rect_fov); the paper's
+  /// barriers ignore it.
+  BarrierContext context;
   double alpha = 1.0;  ///< gain of the linear class-K function alpha(h) = alpha h, 1/s
   Eigen::Vector3d p = Eigen::Vector3d::Zero();      ///< the barrier's argument
   Eigen::Vector3d u_nom = Eigen::Vector3d::Zero();  ///< the pseudo virtual velocity input
@@ -63,11 +67,14 @@ struct FilterRequest {
   Eigen::Vector3d u_hi = Eigen::Vector3d::Constant(0.1);   ///< upper velocity bounds
   /// More CBF conditions in the velocity's frame, after the barrier's (kMaxFilterRows in all).
   FilterRows<CbfRow> extra_rows;
-  /// Robustness of the barrier's row (docs/robust_lock.md): the condition becomes
-  ///   s dh/dp . u >= -alpha (h - h_margin) + ||dh/dp|| disturbance_mps,
-  /// which keeps h >= h_margin for p' = s u + d with any |d| <= disturbance_mps. Both 0 (the
-  /// paper's condition) unless the mission's robust_margin is on.
-  double h_margin = 0.0;         ///< in the barrier's units (rad for the VCBF, m for the DCBF)
+  /// Robustness of the barrier's rows (docs/robust_lock.md): each row i becomes
+  ///   s dh_i/dp . u >= -alpha (h_i - h_margin margin_scale_i) + ||dh_i/dp|| disturbance_mps
+  ///                    - drift_i,
+  /// which keeps h_i >= h_margin margin_scale_i for p' = s u + d with any |d| <=
+  /// disturbance_mps (drift_i: the known part of h_i', BarrierRow). Both 0 (the paper's
+  /// condition) unless the mission's robust_margin is on.
+  double h_margin = 0.0;         ///< in the barrier's units times margin_scale (rad for the VCBF and
+                                 ///< rect_fov, m for the DCBF)
   double disturbance_mps = 0.0;  ///< bound on the velocity tracking error |p' - s u|, m/s
 };
 
@@ -102,7 +109,7 @@ struct FilterRow {
 struct FilterResult {
   Eigen::Vector3d u = Eigen::Vector3d::Zero();  ///< the safe velocity, m/s
   FilterStatus status = FilterStatus::kHold;
-  double h = 0.0;                               ///< barrier value at the request's p
+  double h = 0.0;  ///< barrier value at the request's p (the smallest of its rows' values)
   /// The CBF condition as a row: constraint_row . u >= bound, constraint_row = s dh/dp.
   Eigen::Vector3d constraint_row = Eigen::Vector3d::Zero();
   double bound = 0.0;           ///< -alpha h
@@ -161,6 +168,7 @@ class SafetyFilter {
 
  private:
   std::int64_t rejected_count_ = 0;
+  BarrierRows barrier_rows_;  // the barrier's rows this call, kept here so Filter never allocates
 };
 
 /// The hold command: zero velocity clipped to the box [lo, hi].

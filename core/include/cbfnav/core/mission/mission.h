@@ -43,6 +43,11 @@ struct MissionObservation {
   double tilt_deviation_rad = 0.0;
   /// |v - u*| at this step, the velocity tracker's error against the last command, m/s.
   double tracking_error_mps = 0.0;
+  /// The body's (and so the camera's) actual attitude seen from the frame the poses are seen
+  /// from, R_D^Dbar, and the gyroscope's body rate in D, rad/s: what a barrier of the camera's
+  /// view needs (BarrierContext; docs/rect_fov.md). The paper's barriers ignore both.
+  Eigen::Matrix3d R_D_Dbar = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d omega_D = Eigen::Vector3d::Zero();
 };
 
 /// The frame a mission velocity is expressed in.
@@ -137,8 +142,8 @@ class Mission {
   void Command(const MissionObservation& observation);
   void CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
                       const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
-                      const Eigen::Vector3d& barrier_argument, double alpha,
-                      double h_margin, double disturbance_mps);
+                      const Eigen::Vector3d& barrier_argument, const BarrierContext& context,
+                      double alpha, double h_margin, double disturbance_mps);
   /// The robust margins' running estimates (RobustMarginParams), updated every step.
   void TrackMargins(const MissionObservation& observation);
   /// The robust condition's h margin m and disturbance bound delta at t_s; 0 when it is off.
@@ -158,6 +163,7 @@ class Mission {
   MissionParams params_;
   std::unique_ptr<SafetyFilter> filter_;
   std::unique_ptr<BarrierFunction> ascending_barrier_;   // take-off and ascending
+  std::unique_ptr<BarrierFunction> takeoff_barrier_;     // take-off instead, when not null
   std::unique_ptr<BarrierFunction> descending_barrier_;  // approaching and landing
   DescendingCbfParams dcbf_params_;  // the switching rule's gains, handed to descending_barrier_
   MissionPhase phase_ = MissionPhase::kTakeOff;

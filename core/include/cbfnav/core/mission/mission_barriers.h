@@ -12,6 +12,14 @@ namespace cbfnav::core {
 /// its cone from params.vcbf. Throws std::invalid_argument for an unknown name or a bad parameter.
 std::unique_ptr<BarrierFunction> MakeAscendingBarrier(const MissionParams& params);
 
+/// The barrier of take-off when it is not the ascending one, else null. A barrier of several rows
+/// (rect_fov: the base array's corners in the image) cannot hold near the ground, where the array
+/// overflows the image on opposite edges and their rows, each relaxed alone, conflict: take-off
+/// then flies the paper's cone of params.vcbf, which only asks to climb while centring
+/// (docs/rect_fov.md). `ascending` is MakeAscendingBarrier(params)'s barrier.
+std::unique_ptr<BarrierFunction> MakeTakeOffBarrier(const MissionParams& params,
+                                                    const BarrierFunction& ascending);
+
 /// The barrier of approaching and landing that params.descending_barrier names, with
 /// params.descending_barrier_params; the mission sets its funnel gains at every switch
 /// (BarrierFunction::SetSwitchingParams, eq. K1_K2). Throws std::invalid_argument likewise.

@@ -1,0 +1,76 @@
+// The rectangular field-of-view barrier in the paper's setting 1 (issue 13, docs/rect_fov.md):
+// its defaults are the default camera's image and the base array's outer corners, and the
+// mission flown with it, with and without the robust margin, lands.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cbfnav/core/barriers/rect_fov_cbf.h"
+#include "cbfnav/core/mission/mission_barriers.h"
+#include "cbfnav/sim/mission/marker_visibility.h"
+#include "mission_config_error.h"
+
+namespace cbfnav::sim {
+namespace {
+
+TEST(RectFovFlight, ItsDefaultsAreTheDefaultCameraAndTheBaseArraysCorners) {
+  const MissionScenario s = Setting1With("  ascending_barrier: rect_fov\n");
+  const auto barrier = core::MakeAscendingBarrier(s.autopilot.mission);
+  const auto& fov = dynamic_cast<const core::RectFovCbf&>(*barrier);
+  // The base array's marker corners in W: their bounding box is the protected rectangle.
+  const std::vector<Eigen::Vector3d> corners_W =
+      MarkerCornersInW(s.camera.base_layout, Eigen::Isometry3d::Identity());
+  ASSERT_FALSE(corners_W.empty());
+  Eigen::Vector3d lo = corners_W[0], hi = corners_W[0];
+  for (const Eigen::Vector3d& c : corners_W) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  EXPECT_NEAR(fov.params().x_min_m, lo.x(), 1e-9);
+  EXPECT_NEAR(fov.params().x_max_m, hi.x(), 1e-9);
+  EXPECT_NEAR(fov.params().y_min_m, lo.y(), 1e-9);
+  EXPECT_NEAR(fov.params().y_max_m, hi.y(), 1e-9);
+  EXPECT_NEAR(lo.z(), 0.0, 1e-12);
+  EXPECT_NEAR(hi.z(), 0.0, 1e-12);
+  // The calibrated camera's half-angles through the principal point: the mount puts the
+  // image's width along the body's y (x_Copt = y_D) and its height along x (y_Copt = -x_D).
+  const estimation::CameraModel& camera = s.camera.camera;
+  ASSERT_TRUE(camera.mount().R_D_Copt.isApprox(
+      (Eigen::Matrix3d() << 0, -1, 0, 1, 0, 0, 0, 0, 1).finished()));
+  EXPECT_NEAR(fov.params().half_angle_x_rad, camera.VerticalFovRad() / 2.0, 1e-9);
+  EXPECT_NEAR(fov.params().half_angle_y_rad, camera.HorizontalFovRad() / 2.0, 1e-9);
+  EXPECT_TRUE(fov.params().p_D_C.isApprox(s.autopilot.mission.vcbf.p_D_C));
+}
+
+class RectFovSetting1 : public ::testing::TestWithParam<bool> {};
+
+TEST_P(RectFovSetting1, LandsWithTheBaseArrayInViewWhileAscending) {
+  const bool robust = GetParam();
+  const MissionScenario s = Setting1With(std::string("  ascending_barrier: rect_fov\n") +
+                                         (robust ? "  robust_margin: {enabled: true}\n" : ""));
+  const MissionResult result = MissionSimulation(s).Run();
+  EXPECT_EQ(result.outcome, "landed");
+  EXPECT_LT(result.landing_error_m, 0.02);
+  // The barrier was flown: the ascent's filter rows are the sixteen image-edge rows.
+  int ascending_rows = 0;
+  for (const TrajectoryRow& row : result.rows) {
+    if (row.phase == core::MissionPhase::kAscending && row.filtered) ++ascending_rows;
+  }
+  EXPECT_GT(ascending_rows, 100);
+  ASSERT_TRUE(result.min_h_v.contains("ascending"));
+  ASSERT_TRUE(result.base_markers_out_s.contains("ascending"));
+  if (robust) {
+    // The true value (m inside the nearest edge plane) while ascending, and the real camera's
+    // view of the array's marker corners: the robust margin keeps them in (docs/rect_fov.md;
+    // without it the tilt takes them out, as it does the cone's, and only the landing is asked).
+    EXPECT_GT(result.min_h_v.at("ascending"), -0.02);
+    EXPECT_LT(result.base_markers_out_s.at("ascending"), 0.1);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(WithAndWithoutTheRobustMargin, RectFovSetting1, ::testing::Bool());
+
+}  // namespace
+}  // namespace cbfnav::sim
