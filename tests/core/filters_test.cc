@@ -397,7 +397,9 @@ TEST(SafetyFilter, BadInputGivesTheHoldCommandAndSaysWhy) {
   r.extra_rows.clear();
   for (int i = 0; i < kMaxFilterRows; ++i) r.extra_rows.push_back({Eigen::Vector3d::UnitX(), -1.0});
   cases.push_back({r, FilterStatus::kInvalidInput,
-                   "the barrier's 1 rows (at most 16) and 16 extra rows exceed kMaxFilterRows = 16"});
+                   "the barrier's 1 rows (at most " + std::to_string(kMaxBarrierRows) + ") and " +
+                       std::to_string(kMaxFilterRows) + " extra rows exceed kMaxFilterRows = " +
+                       std::to_string(kMaxFilterRows)});
   r.extra_rows.clear();
   r.barrier = nullptr;
   cases.push_back({r, FilterStatus::kInvalidInput, "no barrier function given (and no extra rows)"});

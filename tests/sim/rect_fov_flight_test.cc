@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -15,23 +17,46 @@
 namespace cbfnav::sim {
 namespace {
 
+// The flight landed on the target within 2 cm, and `phase` was flown filtered (the rows were in
+// force) for more than a second.
+void ExpectLandedFiltering(const MissionResult& result, core::MissionPhase phase) {
+  EXPECT_EQ(result.outcome, "landed");
+  EXPECT_LT(result.landing_error_m, 0.02);
+  int filtered_steps = 0;
+  for (const TrajectoryRow& row : result.rows) {
+    if (row.phase == phase && row.filtered) ++filtered_steps;
+  }
+  EXPECT_GT(filtered_steps, 100) << core::ToString(phase);
+}
+
+// The bounding box of a layout's marker corners in its own frame.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> CornerBox(const estimation::MarkerLayout& layout) {
+  const std::vector<Eigen::Vector3d> corners = MarkerCornersInW(layout, Eigen::Isometry3d::Identity());
+  EXPECT_FALSE(corners.empty());
+  Eigen::Vector3d lo = corners.at(0), hi = corners.at(0);
+  for (const Eigen::Vector3d& c : corners) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  return {lo, hi};
+}
+
+// The barrier protects exactly the box [lo, hi] (in x and y).
+void ExpectRectangleIs(const core::RectFovCbfParams& p, const Eigen::Vector3d& lo,
+                       const Eigen::Vector3d& hi) {
+  EXPECT_NEAR(p.x_min_m, lo.x(), 1e-9);
+  EXPECT_NEAR(p.x_max_m, hi.x(), 1e-9);
+  EXPECT_NEAR(p.y_min_m, lo.y(), 1e-9);
+  EXPECT_NEAR(p.y_max_m, hi.y(), 1e-9);
+}
+
 TEST(RectFovFlight, ItsDefaultsAreTheDefaultCameraAndTheBaseArraysCorners) {
   const MissionScenario s = Setting1With("  ascending_barrier: rect_fov\n");
   const auto barrier = core::MakeAscendingBarrier(s.autopilot.mission);
   const auto& fov = dynamic_cast<const core::RectFovCbf&>(*barrier);
   // The base array's marker corners in W: their bounding box is the protected rectangle.
-  const std::vector<Eigen::Vector3d> corners_W =
-      MarkerCornersInW(s.camera.base_layout, Eigen::Isometry3d::Identity());
-  ASSERT_FALSE(corners_W.empty());
-  Eigen::Vector3d lo = corners_W[0], hi = corners_W[0];
-  for (const Eigen::Vector3d& c : corners_W) {
-    lo = lo.cwiseMin(c);
-    hi = hi.cwiseMax(c);
-  }
-  EXPECT_NEAR(fov.params().x_min_m, lo.x(), 1e-9);
-  EXPECT_NEAR(fov.params().x_max_m, hi.x(), 1e-9);
-  EXPECT_NEAR(fov.params().y_min_m, lo.y(), 1e-9);
-  EXPECT_NEAR(fov.params().y_max_m, hi.y(), 1e-9);
+  const auto [lo, hi] = CornerBox(s.camera.base_layout);
+  ExpectRectangleIs(fov.params(), lo, hi);
   EXPECT_NEAR(lo.z(), 0.0, 1e-12);
   EXPECT_NEAR(hi.z(), 0.0, 1e-12);
   // The calibrated camera's half-angles through the principal point: the mount puts the
@@ -44,6 +69,33 @@ TEST(RectFovFlight, ItsDefaultsAreTheDefaultCameraAndTheBaseArraysCorners) {
   EXPECT_TRUE(fov.params().p_D_C.isApprox(s.autopilot.mission.vcbf.p_D_C));
 }
 
+TEST(RectFovFlight, TheDescendingRowsProtectTheTargetMarkersCorners) {
+  const MissionScenario s = Setting1With("  descending_fov_rows: true\n");
+  const auto barrier = core::MakeDescendingFovBarrier(s.autopilot.mission);
+  ASSERT_NE(barrier, nullptr);
+  const auto& fov = dynamic_cast<const core::RectFovCbf&>(*barrier);
+  const auto [lo, hi] = CornerBox(s.camera.target_layout);
+  ExpectRectangleIs(fov.params(), lo, hi);
+  EXPECT_EQ(core::MakeDescendingFovBarrier(Setting1With("").autopilot.mission), nullptr);
+}
+
+TEST(RectFovFlight, WithTheTargetsRowsBesideTheDcbfItLands) {
+  const std::string robust_rect_fov =
+      "  ascending_barrier: rect_fov\n  robust_margin: {enabled: true}\n";
+  const MissionResult without = MissionSimulation(Setting1With(robust_rect_fov)).Run();
+  const MissionScenario s = Setting1With(robust_rect_fov + "  descending_fov_rows: true\n");
+  const MissionResult result = MissionSimulation(s).Run();
+  ExpectLandedFiltering(result, core::MissionPhase::kApproaching);
+  // The approach begins with the target at the image's edge (the switch takes it within 25
+  // degrees of the axis), so some time out is expected; the rows must not add to it.
+  for (const char* phase : {"approaching", "landing"}) {
+    ASSERT_TRUE(result.target_markers_out_s.contains(phase)) << phase;
+    ASSERT_TRUE(without.target_markers_out_s.contains(phase)) << phase;
+    EXPECT_LE(result.target_markers_out_s.at(phase), without.target_markers_out_s.at(phase))
+        << phase;
+  }
+}
+
 class RectFovSetting1 : public ::testing::TestWithParam<bool> {};
 
 TEST_P(RectFovSetting1, LandsWithTheBaseArrayInViewWhileAscending) {
@@ -51,14 +103,7 @@ TEST_P(RectFovSetting1, LandsWithTheBaseArrayInViewWhileAscending) {
   const MissionScenario s = Setting1With(std::string("  ascending_barrier: rect_fov\n") +
                                          (robust ? "  robust_margin: {enabled: true}\n" : ""));
   const MissionResult result = MissionSimulation(s).Run();
-  EXPECT_EQ(result.outcome, "landed");
-  EXPECT_LT(result.landing_error_m, 0.02);
-  // The barrier was flown: the ascent's filter rows are the sixteen image-edge rows.
-  int ascending_rows = 0;
-  for (const TrajectoryRow& row : result.rows) {
-    if (row.phase == core::MissionPhase::kAscending && row.filtered) ++ascending_rows;
-  }
-  EXPECT_GT(ascending_rows, 100);
+  ExpectLandedFiltering(result, core::MissionPhase::kAscending);
   ASSERT_TRUE(result.min_h_v.contains("ascending"));
   ASSERT_TRUE(result.base_markers_out_s.contains("ascending"));
   if (robust) {

@@ -179,9 +179,9 @@ void SafetyFilter::Filter(const FilterRequest& request, FilterResult* result) no
         result->h = i == 0 ? eval.h : std::min(result->h, eval.h);
         // The robust form of the condition (FilterRequest::h_margin, disturbance_mps), less the
         // part of h' that u does not move.
-        const double bound = -request.alpha * (eval.h - request.h_margin * eval.margin_scale) +
-                             eval.dh_dp.norm() * request.disturbance_mps - eval.drift;
-        result->rows.push_back({s * eval.dh_dp, bound, bound, 0.0});
+        const CbfRow row =
+            RobustCbfRow(eval, s, request.alpha, request.h_margin, request.disturbance_mps);
+        result->rows.push_back({row.row, row.bound, row.bound, 0.0});
       }
     }
     for (const CbfRow& extra : request.extra_rows) {

@@ -37,6 +37,7 @@ Mission::Mission(const MissionParams& params, std::unique_ptr<SafetyFilter> filt
   if (filter_ == nullptr) throw std::invalid_argument("mission: no safety filter given");
   ascending_barrier_ = MakeAscendingBarrier(params_);
   takeoff_barrier_ = MakeTakeOffBarrier(params_, *ascending_barrier_);
+  descending_fov_ = MakeDescendingFovBarrier(params_);
   descending_barrier_ = MakeDescendingBarrier(params_);
   switches_.reserve(kSwitchLogCapacity);
   Reset();
@@ -169,6 +170,7 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
   }
   FilterRequest request;
   request.barrier = &barrier;
+  request.extra_rows = extra_rows_;
   request.context = context;
   request.alpha = alpha;
   request.h_margin = h_margin;
@@ -190,6 +192,7 @@ void Mission::Command(const MissionObservation& obs) {
   command_.altitude_m = altitude_m_;
   command_.h_v.reset();
   command_.h_d.reset();
+  extra_rows_.clear();
   const Eigen::Vector3d& K = params_.K_nominal;
 
   switch (phase_) {
@@ -238,6 +241,9 @@ void Mission::Command(const MissionObservation& obs) {
       // attractive form toward the goal above the site (docs/deviations.md).
       const Eigen::Vector3d goal_F(0.0, 0.0, -dcbf_params_.K3);
       const Eigen::Vector3d u_nom = K.cwiseProduct(goal_F - p_F_D);
+      if (descending_fov_ != nullptr && site_ == LandingSite::kTarget && site_known) {
+        AddTargetFovRows(obs, site->pose);
+      }
       CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, BarrierContext{},
                      params_.alpha_d, 0.0,
                      params_.robust_margin.descending ? DisturbanceBound(obs.t_s) : 0.0);
@@ -257,6 +263,25 @@ void Mission::Command(const MissionObservation& obs) {
       command_.pose_loss = PoseLossResponse::kNone;
       command_.thrust_scale = 0.0;
       break;
+  }
+}
+
+void Mission::AddTargetFovRows(const MissionObservation& obs, const FramePose& target_in_Dbar) {
+  // The velocity frame is T (level at the drone): the marker's origin seen from the drone, in
+  // T's axes, is -p_T^D and moves by -u (s = -1); the camera's true attitude in T is
+  // R_D^T = R_D^Dbar R_Dbar^T (docs/rect_fov.md).
+  BarrierContext context;
+  context.R_D_B = obs.R_D_Dbar * target_in_Dbar.R_D_F();
+  context.omega_D = obs.omega_D;
+  descending_fov_->EvaluateRows(-target_in_Dbar.p_F_D(), context, &fov_rows_);
+  // The robust form only with robust_margin.descending, as the DCBF's: the ascent's 12 degree
+  // floor leaves no room for the marker in the image below about 1 m.
+  const bool robust = params_.robust_margin.descending;
+  const double m = robust ? TiltMargin(obs.t_s) : 0.0;
+  const double delta = robust ? DisturbanceBound(obs.t_s) : 0.0;
+  for (int i = 0; i < fov_rows_.size; ++i) {
+    extra_rows_.push_back(RobustCbfRow(fov_rows_.rows[i], descending_fov_->kinematics_sign(),
+                                       params_.alpha_d, m, delta));
   }
 }
 

@@ -45,6 +45,16 @@ std::unique_ptr<BarrierFunction> MakeTakeOffBarrier(const MissionParams& params,
   return MakeAscendingBarrier(cone);
 }
 
+std::unique_ptr<BarrierFunction> MakeDescendingFovBarrier(const MissionParams& params) {
+  if (!params.descending_fov_rows) return nullptr;
+  const Eigen::Vector3d& p_D_C = params.vcbf.p_D_C;
+  return MakeBarrier("rect_fov", {{"p_D_C", {p_D_C.x(), p_D_C.y(), p_D_C.z()}},
+                                  {"x_min_m", {-0.135}},
+                                  {"x_max_m", {-0.005}},
+                                  {"y_min_m", {-0.125}},
+                                  {"y_max_m", {0.005}}});
+}
+
 std::unique_ptr<BarrierFunction> MakeDescendingBarrier(const MissionParams& params) {
   return MakeBarrier(params.descending_barrier, params.descending_barrier_params);
 }

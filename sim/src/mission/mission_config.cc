@@ -42,6 +42,7 @@ void ReadMission(YamlFields f, core::MissionParams* p) {
   f.Number("focus_radius_m", &p->focus_radius_m);
   f.Degrees("heading_tolerance_deg", &p->heading_tolerance_rad, 0.01, 180.0);
   f.Number("alpha_d_per_s", &p->alpha_d);
+  f.Bool("descending_fov_rows", &p->descending_fov_rows);
   f.Vector("K_nominal_per_s", p->K_nominal);
   f.Number("landing_region_tolerance_m", &p->landing_region_tolerance_m);
   f.Number("min_funnel_radius_m", &p->min_funnel_radius_m);

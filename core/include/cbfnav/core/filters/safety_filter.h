@@ -12,10 +12,10 @@
 
 namespace cbfnav::core {
 
-/// The most CBF rows one filter call holds: the barrier's and the request's extra rows, e.g. four
-/// image-edge rows per protected object beside the descending CBF (m = 5..9). Fixed, so that a
+/// The most CBF rows one filter call holds: the barrier's and the request's extra rows, e.g. the
+/// sixteen image-edge rows of a marker's corners beside the descending CBF. Fixed, so that a
 /// filter step never allocates.
-inline constexpr int kMaxFilterRows = 16;
+inline constexpr int kMaxFilterRows = 20;
 
 /// A list of at most kMaxFilterRows entries in fixed storage (no allocation).
 template <typename T>
@@ -77,6 +77,15 @@ struct FilterRequest {
                                  ///< rect_fov, m for the DCBF)
   double disturbance_mps = 0.0;  ///< bound on the velocity tracking error |p' - s u|, m/s
 };
+
+/// One barrier row's condition in the robust form of FilterRequest (h_margin, disturbance_mps,
+/// the row's drift and margin_scale) as a filter row, for p' = s u.
+inline CbfRow RobustCbfRow(const BarrierRow& eval, double s, double alpha, double h_margin,
+                           double disturbance_mps) {
+  const double bound = -alpha * (eval.h - h_margin * eval.margin_scale) +
+                       eval.dh_dp.norm() * disturbance_mps - eval.drift;
+  return {s * eval.dh_dp, bound};
+}
 
 enum class FilterStatus {
   kFiltered,      ///< u satisfies every CBF row within the box

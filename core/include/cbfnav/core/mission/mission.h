@@ -149,6 +149,8 @@ class Mission {
   /// The robust condition's h margin m and disturbance bound delta at t_s; 0 when it is off.
   double TiltMargin(double t_s) const;
   double DisturbanceBound(double t_s) const;
+  /// The target marker's rect_fov rows (descending_fov_rows) into extra_rows_.
+  void AddTargetFovRows(const MissionObservation& observation, const FramePose& target_in_Dbar);
   void CommandTouchdown(const MissionObservation& observation);
   void CommandFailsafe(const MissionObservation& observation);
   void DetectContact(const MissionObservation& observation);
@@ -164,6 +166,9 @@ class Mission {
   std::unique_ptr<SafetyFilter> filter_;
   std::unique_ptr<BarrierFunction> ascending_barrier_;   // take-off and ascending
   std::unique_ptr<BarrierFunction> takeoff_barrier_;     // take-off instead, when not null
+  std::unique_ptr<BarrierFunction> descending_fov_;      // the target marker's rows, or null
+  FilterRows<CbfRow> extra_rows_;  // this step's rows beside the barrier's
+  BarrierRows fov_rows_;           // the target marker's rows before their robust form
   std::unique_ptr<BarrierFunction> descending_barrier_;  // approaching and landing
   DescendingCbfParams dcbf_params_;  // the switching rule's gains, handed to descending_barrier_
   MissionPhase phase_ = MissionPhase::kTakeOff;

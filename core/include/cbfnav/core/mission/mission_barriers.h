@@ -20,6 +20,11 @@ std::unique_ptr<BarrierFunction> MakeAscendingBarrier(const MissionParams& param
 std::unique_ptr<BarrierFunction> MakeTakeOffBarrier(const MissionParams& params,
                                                     const BarrierFunction& ascending);
 
+/// The rect_fov barrier of the target marker's corners in T (configs/layouts/target_marker.yaml:
+/// x in [-0.135, -0.005] m, y in [-0.125, 0.005] m) with the mission's p_D_C, when
+/// params.descending_fov_rows; else null. Its rows go beside the DCBF (docs/rect_fov.md).
+std::unique_ptr<BarrierFunction> MakeDescendingFovBarrier(const MissionParams& params);
+
 /// The barrier of approaching and landing that params.descending_barrier names, with
 /// params.descending_barrier_params; the mission sets its funnel gains at every switch
 /// (BarrierFunction::SetSwitchingParams, eq. K1_K2). Throws std::invalid_argument likewise.

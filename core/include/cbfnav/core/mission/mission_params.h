@@ -65,6 +65,10 @@ struct MissionParams {
   double focus_radius_m = 0.1;       ///< ball around the focus point that allows landing, m
   double heading_tolerance_rad = 5.0 * std::numbers::pi / 180.0;  ///< yaw error to land
   double alpha_d = 3.5;              ///< DCBF class-K gain, 1/s (paper: 3.5)
+  /// Beside the DCBF, rect_fov rows that keep the target marker's corners in the image while
+  /// approaching and landing on the target (docs/rect_fov.md; off: the paper's). The marker is
+  /// configs/layouts/target_marker.yaml's, the camera the ascending barrier's defaults.
+  bool descending_fov_rows = false;
   Eigen::Vector3d K_nominal{1.2, 1.2, 1.2};  ///< diagonal of K in u_T = K (p_goal - p_T), 1/s
   /// How close to the landing altitude counts as the landing region, m.
   double landing_region_tolerance_m = 0.02;
