@@ -212,7 +212,8 @@ TEST(DescendingCbf, RejectsBadParameters) {
 }
 
 TEST(BarrierRegistry, MakesBarriersByNameAndRejectsBadInput) {
-  EXPECT_THAT(KnownBarrierNames(), ::testing::ElementsAre("visual_locking", "descending"));
+  EXPECT_THAT(KnownBarrierNames(),
+              ::testing::ElementsAre("visual_locking", "descending", "rect_fov"));
   const auto vcbf = MakeBarrier("visual_locking", {{"theta_f_rad", {kPi / 2.0}},
                                                    {"p_D_C", {0.0, 0.0, 0.0}}});
   EXPECT_NEAR(vcbf->Evaluate({-1.0, 0.0, 1.0}).h, 0.0, 1e-15);
@@ -258,7 +259,8 @@ TEST(BarrierRegistry, RegistersAProgramsOwnBarrierOnceByItsName) {
     return std::make_unique<Plane>(depth_m);
   });
   // THEN it is known after the table's, made by name with its parameters, and checked like them
-  EXPECT_THAT(KnownBarrierNames(), ::testing::ElementsAre("visual_locking", "descending", "plane"));
+  EXPECT_THAT(KnownBarrierNames(),
+              ::testing::ElementsAre("visual_locking", "descending", "rect_fov", "plane"));
   EXPECT_EQ(MakeBarrier("plane", {{"depth_m", {2.0}}})->Evaluate({0.0, 0.0, 3.0}).h, 1.0);
   EXPECT_THROW(MakeBarrier("plane", {{"depth_m", {-1.0}}}), std::invalid_argument);
   // and a name cannot be taken twice, nor a table's name, nor an empty one

@@ -11,7 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "cbfnav/core/barriers/descending_cbf.h"
+#include "cbfnav/core/barriers/rect_fov_cbf.h"
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
 #include "cbfnav/core/filters/cbf_qp_filter.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
@@ -148,6 +151,34 @@ TEST(CbfQpFilter, AnalyticBackendAllocatesNothingPerCall) {
   run(100);  // warm-up: sizes the workspaces
   EXPECT_EQ(AllocationsOf([&] { run(10000); }), 0);
   EXPECT_GT(multi_row_steps, 100);  // the dual active-set method ran, not only the closed form
+}
+
+TEST(CbfQpFilter, TheSixteenRowsOfTheRectangularViewAllocateNothingPerCall) {
+  CbfQpFilter filter(solvers::MakeQpSolver("analytic"));
+  const RectFovCbf fov;
+  FilterRequest request;
+  FilterResult result;
+  request.barrier = &fov;
+  request.alpha = 5.0;
+  request.h_margin = 0.05;
+  request.disturbance_mps = 0.02;
+  request.context.omega_D = {0.02, -0.1, 0.05};
+  const auto run = [&](int calls) {
+    for (int i = 0; i < calls; ++i) {
+      const double s = 0.004 * (i % 100);
+      request.context.R_D_B =
+          Eigen::AngleAxisd(0.05 - 0.001 * (i % 100), Eigen::Vector3d::UnitY()).toRotationMatrix();
+      request.p = Eigen::Vector3d(0.2 + s, 0.05, 1.8);
+      request.u_nom = Eigen::Vector3d(-0.1, 0.05 - 0.001 * (i % 100), 0.0);
+      filter.Filter(request, &result);
+      ASSERT_EQ(result.rows.size(), 16);
+      ASSERT_TRUE(result.status == FilterStatus::kFiltered ||
+                  result.status == FilterStatus::kRelaxed)
+          << result.message;
+    }
+  };
+  run(100);  // warm-up
+  EXPECT_EQ(AllocationsOf([&] { run(10000); }), 0);
 }
 
 class IterativeBackendAllocation : public ::testing::TestWithParam<std::string> {};

@@ -31,7 +31,8 @@ void ExpectLandedFiltering(const MissionResult& result, core::MissionPhase phase
 
 // The bounding box of a layout's marker corners in its own frame.
 std::pair<Eigen::Vector3d, Eigen::Vector3d> CornerBox(const estimation::MarkerLayout& layout) {
-  const std::vector<Eigen::Vector3d> corners = MarkerCornersInW(layout, Eigen::Isometry3d::Identity());
+  const std::vector<Eigen::Vector3d> corners =
+      MarkerCornersInW(layout, Eigen::Isometry3d::Identity());
   EXPECT_FALSE(corners.empty());
   Eigen::Vector3d lo = corners.at(0), hi = corners.at(0);
   for (const Eigen::Vector3d& c : corners) {

@@ -73,8 +73,8 @@ struct FilterRequest {
   /// which keeps h_i >= h_margin margin_scale_i for p' = s u + d with any |d| <=
   /// disturbance_mps (drift_i: the known part of h_i', BarrierRow). Both 0 (the paper's
   /// condition) unless the mission's robust_margin is on.
-  double h_margin = 0.0;         ///< in the barrier's units times margin_scale (rad for the VCBF and
-                                 ///< rect_fov, m for the DCBF)
+  /// In the barrier's units per margin_scale (rad for the VCBF and rect_fov, m for the DCBF).
+  double h_margin = 0.0;
   double disturbance_mps = 0.0;  ///< bound on the velocity tracking error |p' - s u|, m/s
 };
 
