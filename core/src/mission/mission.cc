@@ -36,6 +36,8 @@ Mission::Mission(const MissionParams& params, std::unique_ptr<SafetyFilter> filt
   }
   if (filter_ == nullptr) throw std::invalid_argument("mission: no safety filter given");
   ascending_barrier_ = MakeAscendingBarrier(params_);
+  takeoff_barrier_ = MakeTakeOffBarrier(params_, *ascending_barrier_);
+  descending_fov_ = MakeDescendingFovBarrier(params_);
   descending_barrier_ = MakeDescendingBarrier(params_);
   switches_.reserve(kSwitchLogCapacity);
   Reset();
@@ -146,8 +148,9 @@ double Mission::DisturbanceBound(double t_s) const {
 
 void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
                              const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
-                             const Eigen::Vector3d& barrier_argument, double alpha,
-                             double h_margin, double disturbance_mps) {
+                             const Eigen::Vector3d& barrier_argument,
+                             const BarrierContext& context, double alpha, double h_margin,
+                             double disturbance_mps) {
   command_.u_nom = u_nom;
   command_.pose_loss = LossResponse(pose, t_s);
   command_.pose_trusted = command_.pose_loss == PoseLossResponse::kNone ||
@@ -167,6 +170,8 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
   }
   FilterRequest request;
   request.barrier = &barrier;
+  request.extra_rows = extra_rows_;
+  request.context = context;
   request.alpha = alpha;
   request.h_margin = h_margin;
   request.disturbance_mps = disturbance_mps;
@@ -187,6 +192,7 @@ void Mission::Command(const MissionObservation& obs) {
   command_.altitude_m = altitude_m_;
   command_.h_v.reset();
   command_.h_d.reset();
+  extra_rows_.clear();
   const Eigen::Vector3d& K = params_.K_nominal;
 
   switch (phase_) {
@@ -204,7 +210,16 @@ void Mission::Command(const MissionObservation& obs) {
       // Only while ascending: in take-off the base's array fills the view, the VCBF is far
       // below zero, and the margin would only make its condition infeasible for longer.
       const bool ascending = phase_ == MissionPhase::kAscending;
-      CommandInFrame(obs.base, obs.t_s, u_nom, *ascending_barrier_, p_D_W, params_.alpha_v,
+      // The camera's true attitude and rate, and W's axes to place the base's corners.
+      BarrierContext context;
+      if (base_known) context.R_B_F = obs.base->pose.R_D_F();
+      context.R_D_B = obs.R_D_Dbar;
+      context.omega_D = obs.omega_D;
+      const BarrierFunction& barrier = !ascending && takeoff_barrier_ != nullptr
+                                           ? *takeoff_barrier_
+                                           : *ascending_barrier_;
+      CommandInFrame(obs.base, obs.t_s, u_nom, barrier, p_D_W, context,
+                     params_.alpha_v,
                      ascending ? TiltMargin(obs.t_s) : 0.0,
                      ascending ? DisturbanceBound(obs.t_s) : 0.0);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
@@ -226,7 +241,11 @@ void Mission::Command(const MissionObservation& obs) {
       // attractive form toward the goal above the site (docs/deviations.md).
       const Eigen::Vector3d goal_F(0.0, 0.0, -dcbf_params_.K3);
       const Eigen::Vector3d u_nom = K.cwiseProduct(goal_F - p_F_D);
-      CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, params_.alpha_d, 0.0,
+      if (descending_fov_ != nullptr && site_ == LandingSite::kTarget && site_known) {
+        AddTargetFovRows(obs, site->pose);
+      }
+      CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, BarrierContext{},
+                     params_.alpha_d, 0.0,
                      params_.robust_margin.descending ? DisturbanceBound(obs.t_s) : 0.0);
       if (command_.pose_trusted) command_.h_d = command_.filter.h;
       break;
@@ -244,6 +263,25 @@ void Mission::Command(const MissionObservation& obs) {
       command_.pose_loss = PoseLossResponse::kNone;
       command_.thrust_scale = 0.0;
       break;
+  }
+}
+
+void Mission::AddTargetFovRows(const MissionObservation& obs, const FramePose& target_in_Dbar) {
+  // The velocity frame is T (level at the drone): the marker's origin seen from the drone, in
+  // T's axes, is -p_T^D and moves by -u (s = -1); the camera's true attitude in T is
+  // R_D^T = R_D^Dbar R_Dbar^T (docs/rect_fov.md).
+  BarrierContext context;
+  context.R_D_B = obs.R_D_Dbar * target_in_Dbar.R_D_F();
+  context.omega_D = obs.omega_D;
+  descending_fov_->EvaluateRows(-target_in_Dbar.p_F_D(), context, &fov_rows_);
+  // The robust form only with robust_margin.descending, as the DCBF's: the ascent's 12 degree
+  // floor leaves no room for the marker in the image below about 1 m.
+  const bool robust = params_.robust_margin.descending;
+  const double m = robust ? TiltMargin(obs.t_s) : 0.0;
+  const double delta = robust ? DisturbanceBound(obs.t_s) : 0.0;
+  for (int i = 0; i < fov_rows_.size; ++i) {
+    extra_rows_.push_back(RobustCbfRow(fov_rows_.rows[i], descending_fov_->kinematics_sign(),
+                                       params_.alpha_d, m, delta));
   }
 }
 
