@@ -2,131 +2,81 @@
 
 #include <cmath>
 #include <numbers>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
+#include "cbfnav/config/config_error.h"
+#include "cbfnav/config/yaml_fields.h"
+
 namespace cbfnav::app {
 namespace {
 
-// One section's reader: each key read once by name, a key not read is an error.
-class Section {
- public:
-  Section(const YAML::Node& root, const std::string& name, const std::string& file)
-      : node_(root[name]), name_(name), file_(file) {
-    if (node_ && !node_.IsMap()) Fail(name_, "expected a map");
-  }
-
-  double Number(const std::string& key, double fallback, double lo, double hi) {
-    seen_.insert(key);
-    if (!node_ || !node_[key]) return fallback;
-    double value = 0.0;
-    try {
-      value = node_[key].as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(name_ + "." + key, "= " + YAML::Dump(node_[key]) + ": expected a number");
-    }
-    if (!(std::isfinite(value) && value >= lo && value <= hi)) {
-      std::ostringstream why;
-      why << "= " << value << ": expected a number in [" << lo << ", " << hi << "]";
-      Fail(name_ + "." + key, why.str());
-    }
-    return value;
-  }
-
-  bool Bool(const std::string& key, bool fallback) {
-    seen_.insert(key);
-    if (!node_ || !node_[key]) return fallback;
-    try {
-      return node_[key].as<bool>();
-    } catch (const YAML::Exception&) {
-      Fail(name_ + "." + key, "= " + YAML::Dump(node_[key]) + ": expected true or false");
-    }
-  }
-
-  bool Has(const std::string& key) const { return node_ && node_[key]; }
-
-  void CheckNoOtherKeys() const {
-    if (!node_) return;
-    for (const auto& item : node_) {
-      const std::string key = item.first.as<std::string>();
-      if (!seen_.count(key)) Fail(name_ + "." + key, "is not a known key");
-    }
-  }
-
-  [[noreturn]] void Fail(const std::string& path, const std::string& why) const {
-    throw std::invalid_argument(file_ + ": " + path + " " + why);
-  }
-
- private:
-  YAML::Node node_;
-  std::string name_;
-  std::string file_;
-  std::set<std::string> seen_;
-};
+// A number of one section, its default when absent, within [lo, hi]: the shared reader's
+// messages ("<file>: offboard.command_attempts = 0: expected a number in [1, 100]").
+double Bounded(config::YamlFields& f, const char* key, double fallback, double lo, double hi) {
+  double value = fallback;
+  f.FiniteNumber(key, &value);
+  std::ostringstream expected;
+  expected << "a number in [" << lo << ", " << hi << "]";
+  f.CheckRange(key, value, lo, hi, expected.str());
+  return value;
+}
 
 }  // namespace
 
 Px4LinkConfig LoadPx4LinkConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(path + ": cannot read: " + e.what());
+  const YAML::Node root =
+      config::ParseYaml(config::ReadTextFile(path, "the PX4 link config file"), path);
+  if (!root.IsMap()) {
+    throw config::ConfigError(path + ": expected a map of sections (thrust_model, offboard, vehicle)");
   }
-  if (!root.IsMap()) throw std::invalid_argument(path + ": expected a map of sections");
-  for (const auto& item : root) {
-    const std::string key = item.first.as<std::string>();
-    if (key != "thrust_model" && key != "offboard" && key != "vehicle") {
-      throw std::invalid_argument(path + ": " + key +
-                                  " is not a known section (thrust_model, offboard, vehicle)");
-    }
-  }
+  config::YamlFields top(root, "", path);
   Px4LinkConfig c;
-  Section thrust(root, "thrust_model", path);
-  c.thrust.curve_factor = thrust.Number("curve_factor", c.thrust.curve_factor, 0.0, 1.0);
+  config::YamlFields thrust = top.Map("thrust_model");
+  c.thrust.curve_factor = Bounded(thrust, "curve_factor", c.thrust.curve_factor, 0.0, 1.0);
   if (thrust.Has("hover_thrust")) {
     if (thrust.Has("max_thrust_N")) {
-      thrust.Fail("thrust_model", "gives both max_thrust_N and hover_thrust: give one");
+      thrust.Problem("max_thrust_N", "given with hover_thrust: give one");
     }
-    const double hover = thrust.Number("hover_thrust", 0.5, 0.05, 0.95);
-    const double mass = thrust.Number("mass_kg", 2.0, 0.05, 100.0);
+    const double hover = Bounded(thrust, "hover_thrust", 0.5, 0.05, 0.95);
+    const double mass = Bounded(thrust, "mass_kg", 2.0, 0.05, 100.0);
     c.thrust = mavlink::px4::ThrustModel::FromHoverThrust(hover, mass, c.thrust.curve_factor);
   } else {
-    c.thrust.max_thrust_N = thrust.Number("max_thrust_N", c.thrust.max_thrust_N, 0.1, 1e4);
-    thrust.Number("mass_kg", 0.0, 0.0, 100.0);  // meaningful only with hover_thrust
+    c.thrust.max_thrust_N = Bounded(thrust, "max_thrust_N", c.thrust.max_thrust_N, 0.1, 1e4);
+    Bounded(thrust, "mass_kg", 0.0, 0.0, 100.0);  // meaningful only with hover_thrust
   }
-  thrust.CheckNoOtherKeys();
+  thrust.RejectUnknownKeys();
 
-  Section off(root, "offboard", path);
+  config::YamlFields off = top.Map("offboard");
   OffboardTiming& o = c.offboard;
-  o.telemetry_timeout_s = off.Number("telemetry_timeout_s", o.telemetry_timeout_s, 0.05, 60.0);
-  o.heartbeat_timeout_s = off.Number("heartbeat_timeout_s", o.heartbeat_timeout_s, 0.1, 60.0);
-  o.connect_timeout_s = off.Number("connect_timeout_s", o.connect_timeout_s, 0.1, 3600.0);
-  o.stream_before_mode_s = off.Number("stream_before_mode_s", o.stream_before_mode_s, 1.0, 60.0);
-  o.command_timeout_s = off.Number("command_timeout_s", o.command_timeout_s, 0.05, 60.0);
+  o.telemetry_timeout_s = Bounded(off, "telemetry_timeout_s", o.telemetry_timeout_s, 0.05, 60.0);
+  o.heartbeat_timeout_s = Bounded(off, "heartbeat_timeout_s", o.heartbeat_timeout_s, 0.1, 60.0);
+  o.connect_timeout_s = Bounded(off, "connect_timeout_s", o.connect_timeout_s, 0.1, 3600.0);
+  o.stream_before_mode_s = Bounded(off, "stream_before_mode_s", o.stream_before_mode_s, 1.0, 60.0);
+  o.command_timeout_s = Bounded(off, "command_timeout_s", o.command_timeout_s, 0.05, 60.0);
   o.command_attempts =
-      static_cast<int>(off.Number("command_attempts", o.command_attempts, 1, 100));
-  o.camera_timeout_s = off.Number("camera_timeout_s", o.camera_timeout_s, 0.01, 60.0);
-  o.video_latency_s = off.Number("video_latency_s", o.video_latency_s, 0.0, 2.0);
-  o.fuse_vehicle_velocity = off.Bool("fuse_vehicle_velocity", o.fuse_vehicle_velocity);
+      static_cast<int>(Bounded(off, "command_attempts", o.command_attempts, 1, 100));
+  o.camera_timeout_s = Bounded(off, "camera_timeout_s", o.camera_timeout_s, 0.01, 60.0);
+  o.video_latency_s = Bounded(off, "video_latency_s", o.video_latency_s, 0.0, 2.0);
+  off.Bool("fuse_vehicle_velocity", &o.fuse_vehicle_velocity);
   o.vehicle_velocity_sigma_mps =
-      off.Number("vehicle_velocity_sigma_mps", o.vehicle_velocity_sigma_mps, 1e-4, 10.0);
-  off.CheckNoOtherKeys();
+      Bounded(off, "vehicle_velocity_sigma_mps", o.vehicle_velocity_sigma_mps, 1e-4, 10.0);
+  off.RejectUnknownKeys();
 
-  Section veh(root, "vehicle", path);
+  config::YamlFields veh = top.Map("vehicle");
   VehicleParams& v = c.vehicle;
   v.offboard_loss_timeout_s =
-      veh.Number("offboard_loss_timeout_s", v.offboard_loss_timeout_s, 0.05, 60.0);
-  v.hold_before_land_s = veh.Number("hold_before_land_s", v.hold_before_land_s, 0.0, 600.0);
-  v.land_speed_mps = veh.Number("land_speed_mps", v.land_speed_mps, 0.05, 5.0);
-  v.attitude_rate_hz = veh.Number("attitude_rate_hz", v.attitude_rate_hz, 1.0, 1000.0);
-  v.imu_rate_hz = veh.Number("imu_rate_hz", v.imu_rate_hz, 1.0, 1000.0);
-  v.position_rate_hz = veh.Number("position_rate_hz", v.position_rate_hz, 1.0, 1000.0);
-  v.heading_rad = veh.Number("heading_deg", 0.0, -360.0, 360.0) * std::numbers::pi / 180.0;
-  veh.CheckNoOtherKeys();
+      Bounded(veh, "offboard_loss_timeout_s", v.offboard_loss_timeout_s, 0.05, 60.0);
+  v.hold_before_land_s = Bounded(veh, "hold_before_land_s", v.hold_before_land_s, 0.0, 600.0);
+  v.land_speed_mps = Bounded(veh, "land_speed_mps", v.land_speed_mps, 0.05, 5.0);
+  v.attitude_rate_hz = Bounded(veh, "attitude_rate_hz", v.attitude_rate_hz, 1.0, 1000.0);
+  v.imu_rate_hz = Bounded(veh, "imu_rate_hz", v.imu_rate_hz, 1.0, 1000.0);
+  v.position_rate_hz = Bounded(veh, "position_rate_hz", v.position_rate_hz, 1.0, 1000.0);
+  v.heading_rad = Bounded(veh, "heading_deg", 0.0, -360.0, 360.0) * std::numbers::pi / 180.0;
+  veh.RejectUnknownKeys();
+  top.RejectUnknownKeys();
   return c;
 }
 

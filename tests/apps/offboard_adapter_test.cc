@@ -88,10 +88,12 @@ TEST(VehicleFile, TheShippedFileLoadsAndBadValuesNameTheirKey) {
     }
   };
   expect_error("thrust_model: {max_thrust_N: -3}\n", "thrust_model.max_thrust_N = -3: expected a number in");
-  expect_error("offboard: {telemetry_timout_s: 1}\n", "offboard.telemetry_timout_s is not a known key");
+  expect_error("offboard: {telemetry_timout_s: 1}\n", "offboard.telemetry_timout_s: unknown key");
   expect_error("vehicle: {offboard_loss_timeout_s: abc}\n", "vehicle.offboard_loss_timeout_s");
   expect_error("thrust_model: {max_thrust_N: 30, hover_thrust: 0.5}\n", "give one");
-  expect_error("link: {}\n", "link is not a known section");
+  expect_error("link: {}\n", "link: unknown key");
+  expect_error("offboard: {command_attempts: 0}\n",
+               "offboard.command_attempts = 0: expected a number in [1, 100]");
   // The hover-thrust form: F_max = m g / u_h.
   std::ofstream(path) << "thrust_model: {hover_thrust: 0.5, mass_kg: 2.0}\n";
   EXPECT_NEAR(LoadPx4LinkConfig(path).thrust.max_thrust_N, 39.24, 1e-9);

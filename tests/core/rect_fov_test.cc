@@ -254,7 +254,7 @@ TEST(RectFovCbf, TheRegistryMakesItAndNamesEveryBadParameter) {
   EXPECT_EQ(made->name(), "rect_fov");
   EXPECT_EQ(made->num_rows(), 16);
   EXPECT_EQ(static_cast<const RectFovCbf&>(*made).params().x_min_m, -0.5);
-  const auto message = [](const ParameterMap& params) {
+  const auto message = [](const config::ParameterMap& params) {
     try {
       MakeBarrier("rect_fov", params);
     } catch (const std::invalid_argument& e) {

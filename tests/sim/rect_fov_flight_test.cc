@@ -24,7 +24,7 @@ void ExpectLandedFiltering(const MissionResult& result, core::MissionPhase phase
   EXPECT_LT(result.landing_error_m, 0.02);
   int filtered_steps = 0;
   for (const TrajectoryRow& row : result.rows) {
-    if (row.phase == phase && row.filtered) ++filtered_steps;
+    if (row.phase == phase && row.pose_trusted) ++filtered_steps;
   }
   EXPECT_GT(filtered_steps, 100) << core::ToString(phase);
 }

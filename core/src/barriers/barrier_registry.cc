@@ -30,7 +30,7 @@ std::unique_ptr<BarrierFunction> MakeDescending(config::ParameterReader& reader)
   return std::make_unique<DescendingCbf>(p);
 }
 
-std::unique_ptr<BarrierFunction> MakeRectFov(ParameterReader& reader) {
+std::unique_ptr<BarrierFunction> MakeRectFov(config::ParameterReader& reader) {
   RectFovCbfParams p;
   constexpr double kRight = std::numbers::pi / 2.0;
   reader.Vector3("p_D_C", &p.p_D_C);

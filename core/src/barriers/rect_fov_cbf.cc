@@ -5,7 +5,7 @@
 
 #include <Eigen/Geometry>
 
-#include "cbfnav/core/common/text.h"
+#include "cbfnav/frames/format.h"
 
 namespace cbfnav::core {
 
