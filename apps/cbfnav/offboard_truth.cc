@@ -62,6 +62,19 @@ std::vector<TruthRow> ReadTruth(const std::string& path, double until_s, double 
   return rows;
 }
 
+namespace {
+
+// Where the mission was leading at time t: the site of the last phase switch before it.
+core::LandingSite SiteAt(const std::vector<core::PhaseSwitch>& switches, double t_s) {
+  core::LandingSite site = core::LandingSite::kTarget;
+  for (const core::PhaseSwitch& s : switches) {
+    if (s.t_s <= t_s) site = s.site;
+  }
+  return site;
+}
+
+}  // namespace
+
 void MergeTruth(const std::vector<TruthRow>& truth, const core::MissionParams& mission,
                 sim::MissionResult* result) {
   if (truth.empty()) return;
@@ -89,7 +102,12 @@ void MergeTruth(const std::vector<TruthRow>& truth, const core::MissionParams& m
     row.v_W_true = x.v_W;
     row.h_v_true = x.h_v;
     descending->SetSwitchingParams(row.dcbf);
-    row.h_d_true = descending->Evaluate(x.p_T_D).h;
+    // The DCBF's argument is the drone in the landing site's frame: T, or W on a return to the
+    // base (as the simulator's judge evaluates it).
+    row.h_d_true = descending->Evaluate(SiteAt(result->switches, row.t_s) == core::LandingSite::kBase
+                                            ? x.p_W_D
+                                            : x.p_T_D)
+                       .h;
     const std::string phase(core::ToString(row.phase));
     if (row.phase == core::MissionPhase::kTakeOff || row.phase == core::MissionPhase::kAscending) {
       keep_min(&result->min_h_v, phase, row.h_v_true);

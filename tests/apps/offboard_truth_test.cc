@@ -50,5 +50,30 @@ TEST(OffboardTruth, TrueDescentValuesComeFromTheMissionsNamedBarrier) {
   EXPECT_EQ(result.min_h_d.at("landing"), 1.5);
 }
 
+TEST(OffboardTruth, OnAReturnToTheBaseTheDescentIsJudgedInTheBasesFrame) {
+  ASSERT_TRUE(kRegistered);
+  // GIVEN a landing row after the mission turned back to the base, 0.5 m above the base and
+  // 1.5 m above the target's origin (the robots' tops differ)
+  sim::MissionResult result;
+  core::PhaseSwitch back;
+  back.t_s = 8.0;
+  back.to = core::MissionPhase::kLanding;
+  back.site = core::LandingSite::kBase;
+  result.switches.push_back(back);
+  sim::TrajectoryRow row;
+  row.t_s = 10.0;
+  row.phase = core::MissionPhase::kLanding;
+  result.rows.push_back(row);
+  TruthRow truth;
+  truth.t_s = 10.0;
+  truth.p_W_D = {0.1, 0.0, -0.5};
+  truth.p_T_D = {-1.0, 0.2, -1.5};
+  core::MissionParams mission;
+  mission.descending_barrier = "test_floor";
+  MergeTruth({truth}, mission, &result);
+  // THEN h_d is the barrier at the drone in W: 2 - 0.5 (in T it would be 2 - 1.5)
+  EXPECT_EQ(result.rows[0].h_d_true, 1.5);
+}
+
 }  // namespace
 }  // namespace cbfnav::app
