@@ -73,11 +73,7 @@ sim::MissionResult OffboardFlightLog::Finish(double t_end_s) {
   const IntervalStats solve = Stats(solve_times_s_);
   r.solve_time = {solve.median_s, solve.p99_s, solve.max_s, solve.count};
   r.position_overruns = autopilot_.overruns();
-  const core::RelativeNavigator& nav = autopilot_.navigator();
-  r.poses_rejected = nav.rejected_count();
-  r.poses_invalid = nav.invalid_count();
-  r.poses_out_of_order = nav.out_of_order_count();
-  r.imu_samples_rejected = nav.rejected_imu_count();
+  sim::RecordNavigatorCounts(autopilot_.navigator(), &r);
   r.camera_frames = static_cast<int>(frame_times_s_.size());
   (void)t_end_s;
   return r;

@@ -29,21 +29,27 @@ const bool kRegistered = [] {
   return true;
 }();
 
+// The onboard log's one landing row at t = 10 s, merged with the truth at that time under a
+// mission that descends with the test's barrier.
+void MergeLandingRow(const TruthRow& truth, sim::MissionResult* result) {
+  sim::TrajectoryRow row;
+  row.t_s = 10.0;
+  row.phase = core::MissionPhase::kLanding;
+  result->rows.push_back(row);
+  core::MissionParams mission;
+  mission.descending_barrier = "test_floor";
+  MergeTruth({truth}, mission, result);
+}
+
 TEST(OffboardTruth, TrueDescentValuesComeFromTheMissionsNamedBarrier) {
   ASSERT_TRUE(kRegistered);
   // GIVEN a landing row of the onboard log and the simulator's truth at that time
   sim::MissionResult result;
-  sim::TrajectoryRow row;
-  row.t_s = 10.0;
-  row.phase = core::MissionPhase::kLanding;
-  result.rows.push_back(row);
   TruthRow truth;
   truth.t_s = 10.0;
   truth.p_T_D = {0.3, 0.0, -0.5};  // 0.5 m above the target
   // WHEN the mission descends with the test's barrier
-  core::MissionParams mission;
-  mission.descending_barrier = "test_floor";
-  MergeTruth({truth}, mission, &result);
+  MergeLandingRow(truth, &result);
   // THEN h_d_true is that barrier's value at the true position (the paper's DCBF would give
   // 0.5 - K3 = -1.25 here)
   EXPECT_EQ(result.rows[0].h_d_true, 1.5);
@@ -60,17 +66,11 @@ TEST(OffboardTruth, OnAReturnToTheBaseTheDescentIsJudgedInTheBasesFrame) {
   back.to = core::MissionPhase::kLanding;
   back.site = core::LandingSite::kBase;
   result.switches.push_back(back);
-  sim::TrajectoryRow row;
-  row.t_s = 10.0;
-  row.phase = core::MissionPhase::kLanding;
-  result.rows.push_back(row);
   TruthRow truth;
   truth.t_s = 10.0;
   truth.p_W_D = {0.1, 0.0, -0.5};
   truth.p_T_D = {-1.0, 0.2, -1.5};
-  core::MissionParams mission;
-  mission.descending_barrier = "test_floor";
-  MergeTruth({truth}, mission, &result);
+  MergeLandingRow(truth, &result);
   // THEN h_d is the barrier at the drone in W: 2 - 0.5 (in T it would be 2 - 1.5)
   EXPECT_EQ(result.rows[0].h_d_true, 1.5);
 }

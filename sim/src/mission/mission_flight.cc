@@ -329,11 +329,7 @@ void MissionFlight::Summarize() {
   result.solve_time = Stats(std::move(solve_times_));
   result.position_overruns = autopilot_.overruns();
   result.rotor_command_replacements = autopilot_.rotor_command_replacements();
-  const core::RelativeNavigator& navigator = autopilot_.navigator();
-  result.poses_rejected = navigator.rejected_count();
-  result.poses_invalid = navigator.invalid_count();
-  result.poses_out_of_order = navigator.out_of_order_count();
-  result.imu_samples_rejected = navigator.rejected_imu_count();
+  RecordNavigatorCounts(autopilot_.navigator(), &result);
   if (pose_faults_ != nullptr) result.faults_injected = pose_faults_->counts();
   result.faults_injected.nan_imu_samples = imu_.nan_samples();
   if (filter_.primary != nullptr) {

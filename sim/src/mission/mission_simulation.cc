@@ -10,6 +10,13 @@
 
 namespace cbfnav::sim {
 
+void RecordNavigatorCounts(const core::RelativeNavigator& navigator, MissionResult* result) {
+  result->poses_rejected = navigator.rejected_count();
+  result->poses_invalid = navigator.invalid_count();
+  result->poses_out_of_order = navigator.out_of_order_count();
+  result->imu_samples_rejected = navigator.rejected_imu_count();
+}
+
 TrajectoryRow OnboardRow(double t_s, const core::Autopilot& autopilot,
                          const core::AutopilotOutput& out) {
   const core::MissionCommand& command = autopilot.mission_command();

@@ -157,6 +157,10 @@ struct MissionResult {
   std::vector<TrajectoryRow> rows;
 };
 
+/// The navigator's counters of what it refused (outliers, invalid, out-of-order poses, rejected
+/// IMU samples) into a result: the simulator and `cbfnav offboard` report the same.
+void RecordNavigatorCounts(const core::RelativeNavigator& navigator, MissionResult* result);
+
 /// Progress of a running mission, for a progress line.
 struct MissionProgress {
   double t_s = 0.0;
