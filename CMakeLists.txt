@@ -56,6 +56,7 @@ endif()  # tests/fuzz/CMakeLists.txt instruments the readers it fuzzes
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CbfnavDependencies)
 include(CbfnavHelpers)
+cbfnav_add_library_pch()
 
 add_subdirectory(frames)
 add_subdirectory(config)

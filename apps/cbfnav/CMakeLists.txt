@@ -12,6 +12,7 @@ target_include_directories(cbfnav_offboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cbfnav_offboard PUBLIC cbfnav::core cbfnav::mavlink yaml-cpp
                       nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_definitions(cbfnav_offboard PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cbfnav_use_library_pch(cbfnav_offboard)
 
 add_executable(cbfnav
   main.cc
@@ -35,4 +36,7 @@ target_link_libraries(cbfnav PRIVATE cbfnav_offboard cbfnav::sim CLI11::CLI11
                       nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads ${OpenCV_LIBS})
 target_compile_definitions(cbfnav PRIVATE
   CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Seventeen sources: its own copy of the libraries' precompiled header pays (an executable's code
+# is not compiled position-independent as a library's is, so it cannot reuse theirs).
+target_precompile_headers(cbfnav PRIVATE ${PROJECT_SOURCE_DIR}/cmake/pch/library_pch.h)
 cbfnav_install_app(cbfnav)
