@@ -121,6 +121,33 @@ TEST(AdaptiveVelocityController, DisturbanceEstimateIntegratesHorizontalErrorOnl
   EXPECT_EQ(out.d_hat_N.y(), 0.0);
 }
 
+TEST(AdaptiveVelocityController, AFrameSwitchTurnsTheDisturbanceEstimateWithTheAxes) {
+  // GIVEN a disturbance estimate learned in W along +X_W (the drone drifts -X_W: e_x < 0)
+  const AdaptiveVelocityParams params = AdaptiveVelocityParams::Tuned();
+  AdaptiveVelocityController controller(params);
+  for (int i = 0; i < 10; ++i) controller.Step({-0.1, 0, 0}, {0, 0, 0}, 0.01);
+  const double d = controller.d_hat_N().x();
+  ASSERT_GT(d, 0.0);
+  ASSERT_EQ(controller.d_hat_N().y(), 0.0);
+  const double kappa = controller.kappa_hat_N(), m = controller.m_hat_kg();
+  // WHEN the frame becomes paper setting 1's T, whose X_T is -Y_W and Y_T is +X_W
+  // (R_W^T = Rz(-90 deg), so the new axes from the old are R_T^W = Rz(+90 deg))
+  controller.ChangeFrame(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())
+                             .toRotationMatrix());
+  // THEN the same force in T's axes, +X_W = +Y_T, of the same size; the scalars are kept
+  EXPECT_NEAR(controller.d_hat_N().x(), 0.0, 1e-15);
+  EXPECT_NEAR(controller.d_hat_N().y(), d, 1e-15);
+  EXPECT_EQ(controller.kappa_hat_N(), kappa);
+  EXPECT_EQ(controller.m_hat_kg(), m);
+  // and a tracked velocity pushes along it: tau_y = +d at zero error
+  const VelocityCommand out = controller.Step({0, 0, 0}, {0, 0, 0}, 0.0);
+  EXPECT_NEAR(out.tau_p_i.x(), 0.0, 1e-12);
+  EXPECT_NEAR(out.tau_p_i.y(), d, 1e-12);
+  // A non-finite rotation keeps the estimate instead of making it NaN
+  controller.ChangeFrame(Eigen::Matrix3d::Constant(std::nan("")));
+  EXPECT_NEAR(controller.d_hat_N().y(), d, 1e-15);
+}
+
 TEST(SmoothedUnit, IsZeroAtZeroAndUnitFarFromIt) {
   EXPECT_EQ(SmoothedUnit(Eigen::Vector3d::Zero(), 0.02).norm(), 0.0);
   EXPECT_NEAR(SmoothedUnit({0.02, 0, 0}, 0.02).x(), 1.0 / std::sqrt(2.0), 1e-15);

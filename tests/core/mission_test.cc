@@ -39,7 +39,8 @@ const Eigen::Vector3d kp_W_T(1.1, -0.1, -0.07);
 
 class MissionTest : public ::testing::Test {
  protected:
-  MissionTest() : mission_(MissionParams{}, MakeSafetyFilter("cbf_qp")) {}
+  explicit MissionTest(const MissionParams& params = MissionParams{})
+      : mission_(params, MakeSafetyFilter("cbf_qp")) {}
 
   // The drone at p_W_D (yaw psi_W) at time t, seeing the base and, when asked, the target.
   MissionObservation At(double t, const Eigen::Vector3d& p_W_D, double psi_W = 0.0,
@@ -176,6 +177,53 @@ TEST_F(MissionTest, ATargetAtTheEdgeOfTheViewWaitsUntilItIsInward) {
   EXPECT_EQ(SeeTarget(1.0, {0.3, 0.0, -1.2}, 30).phase, MissionPhase::kAscending);
   // WHEN flying on brings it to 24 degrees (0.6 m along x) THEN it switches
   EXPECT_EQ(SeeTarget(2.0, {0.6, 0.0, -1.2}, 1).phase, MissionPhase::kApproaching);
+}
+
+// The switching guard's image test at 6 degrees (switch_image_margin_deg; off by default).
+MissionParams WithImageGuard() {
+  MissionParams params;
+  params.switch_image_margin_rad = 6.0 * kDeg;
+  return params;
+}
+
+class SwitchImageGuardTest : public MissionTest {
+ protected:
+  SwitchImageGuardTest() : MissionTest(WithImageGuard()) {}
+};
+
+TEST_F(SwitchImageGuardTest, ATargetWhoseMarkerIsNearTheImagesEdgeWaitsUntilItIsWellInside) {
+  GoTo(MissionPhase::kAscending);
+  // GIVEN the drone level at 0.6 m along x, 1.2 m above the base: from the camera (0.1 m aft
+  // of the body, 0.1 m below) the target's marker (y_T in [-0.125, 0.005] m, along +X_W) is
+  // 0.475 to 0.605 m ahead and 1.03 m below, 24.8 to 30.4 degrees off the axis along the body's
+  // x, where the image's edge is at 32 degrees: inside the cone of 25 degrees, but less than
+  // 6 degrees inside the image
+  EXPECT_EQ(SeeTarget(1.0, {0.6, 0.0, -1.2}, 30).phase, MissionPhase::kAscending);
+  // WHEN flying on to 0.8 m brings the marker to 0.275 to 0.405 m ahead: 15.0 to 21.5 degrees,
+  // more than 6 degrees inside every edge THEN it switches
+  EXPECT_EQ(SeeTarget(2.0, {0.8, 0.0, -1.2}, 1).phase, MissionPhase::kApproaching);
+}
+
+TEST_F(SwitchImageGuardTest, TheCameraTiltCountsAndAStalledAscentStillTakesTheTarget) {
+  GoTo(MissionPhase::kAscending);
+  // GIVEN the drone at 0.8 m along x (the marker well inside for a level camera), but pitched
+  // nose-down by 10 degrees, as when accelerating toward it: the down-facing camera then looks
+  // aft, and the marker's far edge is at 31.5 degrees, less than 6 inside the image's edge
+  MissionObservation obs = At(1.0, {0.8, 0.0, -1.2}, 0.0, true);
+  obs.R_D_Dbar = Eigen::AngleAxisd(10.0 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (int k = 0; k < 10; ++k) {
+    obs.t_s = 1.0 + k / 30.0;
+    obs.base->stamp_s = obs.target->stamp_s = obs.t_s;
+    EXPECT_EQ(mission_.Step(obs).phase, MissionPhase::kAscending) << k;
+  }
+  // WHEN it is level again THEN it switches
+  EXPECT_EQ(SeeTarget(2.0, {0.8, 0.0, -1.2}, 1).phase, MissionPhase::kApproaching);
+}
+
+TEST(SwitchImageGuard, AMarginOutOfRangeIsNamed) {
+  MissionParams params;
+  params.switch_image_margin_rad = 0.6;
+  EXPECT_THAT(params.Validate(), ::testing::HasSubstr("switch_image_margin_rad = 0.6"));
 }
 
 TEST_F(MissionTest, DetectionAboveTheFocusAltitudeRaisesTheFunnel) {

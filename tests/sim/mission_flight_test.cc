@@ -48,6 +48,17 @@ void ExpectLandedLikeThePaper(const MissionResult& r) {
                                    MissionPhase::kLanded};
   ASSERT_EQ(r.switches.size(), std::size(expected));
   for (std::size_t i = 0; i < r.switches.size(); ++i) EXPECT_EQ(r.switches[i].to, expected[i]);
+  // The switch to T (setting 1: W turned by 90 degrees) adds no lurch: in the 3 s after it the
+  // true horizontal speed stays below its peak of the ascent's last 3 s. Before the tracker's
+  // wind estimate was turned with the frame it reached 0.34 m/s in setting 1 (the ascent's 0.24).
+  const double t_switch = r.switches[1].t_s;
+  double before_mps = 0.0, after_mps = 0.0;
+  for (const TrajectoryRow& row : r.rows) {
+    const double speed = row.v_W_true.head<2>().norm();
+    if (row.t_s > t_switch - 3.0 && row.t_s < t_switch) before_mps = std::max(before_mps, speed);
+    if (row.t_s >= t_switch && row.t_s < t_switch + 3.0) after_mps = std::max(after_mps, speed);
+  }
+  EXPECT_LT(after_mps, before_mps) << "at the switch to approaching, t = " << t_switch << " s";
   // The approach switch sets K3 = the focus altitude, the landing switch the landing altitude.
   EXPECT_EQ(r.switches[1].dcbf.K3, 1.75);
   EXPECT_EQ(r.switches[2].dcbf.K3, 0.35);

@@ -93,7 +93,11 @@ void Autopilot::PositionStep(double t_s) {
   const RobotFrame frame = FrameOf(mission_command_.frame);
   const InertialState state_i = navigator_.StateIn(frame);
   if (frame != output_.frame || !started_) {
-    // A new frame i: start the heading setpoint where the drone points now.
+    // A new frame i: start the heading setpoint where the drone points now, and turn the
+    // tracker's disturbance estimate into the new frame's axes.
+    if (started_) {
+      flight_.ChangeFrame(state_i.R_i_D() * navigator_.StateIn(output_.frame).R_i_D().transpose());
+    }
     output_.yaw_setpoint_rad = HeadingOf(state_i.R_i_D());
     output_.frame = frame;
   }

@@ -90,6 +90,11 @@ void AdaptiveVelocityController::Reset() {
   d_hat_.setZero();
 }
 
+void AdaptiveVelocityController::ChangeFrame(const Eigen::Matrix3d& R_new_old) noexcept {
+  if (!R_new_old.allFinite()) return;  // keep the estimate rather than lose it to a bad frame
+  d_hat_ = (R_new_old * Eigen::Vector3d(d_hat_.x(), d_hat_.y(), 0.0)).head<2>();
+}
+
 VelocityCommand AdaptiveVelocityController::Step(const Eigen::Vector3d& v_i,
                                                  const Eigen::Vector3d& v_des_i,
                                                  double dt_s) noexcept {

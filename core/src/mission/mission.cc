@@ -38,6 +38,7 @@ Mission::Mission(const MissionParams& params, std::unique_ptr<SafetyFilter> filt
   ascending_barrier_ = MakeAscendingBarrier(params_);
   takeoff_barrier_ = MakeTakeOffBarrier(params_, *ascending_barrier_);
   descending_fov_ = MakeDescendingFovBarrier(params_);
+  switch_image_ = MakeSwitchImageBarrier(params_);
   descending_barrier_ = MakeDescendingBarrier(params_);
   switches_.reserve(kSwitchLogCapacity);
   Reset();

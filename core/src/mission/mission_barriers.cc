@@ -1,5 +1,6 @@
 #include "cbfnav/core/mission/mission_barriers.h"
 
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -45,14 +46,25 @@ std::unique_ptr<BarrierFunction> MakeTakeOffBarrier(const MissionParams& params,
   return MakeAscendingBarrier(cone);
 }
 
-std::unique_ptr<BarrierFunction> MakeDescendingFovBarrier(const MissionParams& params) {
-  if (!params.descending_fov_rows) return nullptr;
+std::unique_ptr<BarrierFunction> MakeTargetImageBarrier(const MissionParams& params,
+                                                        double angle_margin_rad) {
   const Eigen::Vector3d& p_D_C = params.vcbf.p_D_C;
   return MakeBarrier("rect_fov", {{"p_D_C", {p_D_C.x(), p_D_C.y(), p_D_C.z()}},
                                   {"x_min_m", {-0.135}},
                                   {"x_max_m", {-0.005}},
                                   {"y_min_m", {-0.125}},
-                                  {"y_max_m", {0.005}}});
+                                  {"y_max_m", {0.005}},
+                                  {"angle_margin_rad", {angle_margin_rad}}});
+}
+
+std::unique_ptr<BarrierFunction> MakeDescendingFovBarrier(const MissionParams& params) {
+  if (!params.descending_fov_rows) return nullptr;
+  return MakeTargetImageBarrier(params, 2.0 * std::numbers::pi / 180.0);  // rect_fov's default
+}
+
+std::unique_ptr<BarrierFunction> MakeSwitchImageBarrier(const MissionParams& params) {
+  if (params.switch_image_margin_rad < 0.0) return nullptr;
+  return MakeTargetImageBarrier(params, params.switch_image_margin_rad);
 }
 
 std::unique_ptr<BarrierFunction> MakeDescendingBarrier(const MissionParams& params) {

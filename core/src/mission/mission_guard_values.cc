@@ -93,7 +93,8 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
     // The off-axis angle of the target's origin from Z_D, the camera's axis.
     const Eigen::Vector3d& p_D_T = obs.target->pose.p_D_F;
     g->target_switchable =
-        std::atan2(p_D_T.head<2>().norm(), p_D_T.z()) <= params_.switch_max_off_axis_rad;
+        std::atan2(p_D_T.head<2>().norm(), p_D_T.z()) <= params_.switch_max_off_axis_rad &&
+        TargetWellInsideTheImage(obs);
   }
   // Headway: a new farthest point along the a-priori direction (W's and D's headings agree
   // while ascending), or any point below the ceiling, restarts the stall clock; so does flying
@@ -112,6 +113,19 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
   }
   g->ascent_stalled = farthest_m_.has_value() && AtCeiling() &&
                       obs.t_s - farthest_since_s_ >= params_.ascent_stall_time_s;
+}
+
+bool Mission::TargetWellInsideTheImage(const MissionObservation& obs) {
+  if (switch_image_ == nullptr) return true;
+  // As the target rows beside the DCBF see it (AddTargetFovRows): the marker's origin from the
+  // drone in T's axes, the camera's true attitude in T.
+  BarrierContext context;
+  context.R_D_B = obs.R_D_Dbar * obs.target->pose.R_D_F();
+  switch_image_->EvaluateRows(-obs.target->pose.p_F_D(), context, &switch_image_rows_);
+  for (int i = 0; i < switch_image_rows_.size; ++i) {
+    if (!(switch_image_rows_.rows[i].h >= 0.0)) return false;
+  }
+  return true;
 }
 
 void Mission::EvaluateSiteGuards(const MissionObservation& obs, MissionGuardValues* g) {

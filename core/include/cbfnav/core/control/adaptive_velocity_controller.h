@@ -97,6 +97,11 @@ class AdaptiveVelocityController {
   /// Back to kappa(0), m(0), d = 0.
   void Reset();
 
+  /// A switch of frame i (W to T, or back): the horizontal disturbance estimate is a force in
+  /// frame i's axes, so it turns with them (R_new_old: the new frame's axes from the old's); the
+  /// scalars carry over as they are. Without it a wind learned in W pushes 90 degrees off in T.
+  void ChangeFrame(const Eigen::Matrix3d& R_new_old) noexcept;
+
   double kappa_hat_N() const { return kappa_hat_; }
   double m_hat_kg() const { return m_hat_; }
   const Eigen::Vector2d& d_hat_N() const { return d_hat_; }

@@ -41,8 +41,8 @@ struct FlightCommand {
 /// at their own rates (StepVelocity at the position rate, StepAttitude and Mix at the IMU rate),
 /// and Step() runs all three at one rate for the closed-loop tests, so both fly the same objects.
 /// Frame i is whichever z-down level frame the state and the setpoint are given in (W while
-/// ascending, T while descending); the adaptive estimates are scalars (and a horizontal force)
-/// that carry over a frame switch. No allocation, never throws.
+/// ascending, T while descending); the adaptive estimates carry over a frame switch, the
+/// horizontal force turned into the new frame (ChangeFrame). No allocation, never throws.
 class FlightController {
  public:
   /// Throws std::invalid_argument when a part's params are invalid, or when the velocity loop
@@ -71,6 +71,10 @@ class FlightController {
   }
 
   void Reset();
+
+  /// Frame i switches (R_new_old: the new frame's axes from the old's): see
+  /// AdaptiveVelocityController::ChangeFrame. The attitude loop's state is in the body frame.
+  void ChangeFrame(const Eigen::Matrix3d& R_new_old) noexcept { velocity_.ChangeFrame(R_new_old); }
 
   const AdaptiveVelocityController& velocity() const { return velocity_; }
   const AttitudeController& attitude() const { return attitude_; }

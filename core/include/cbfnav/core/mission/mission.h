@@ -141,6 +141,8 @@ class Mission {
   MissionGuardValues EvaluateGuards(const MissionObservation& observation);
   void EvaluateSiteGuards(const MissionObservation& observation, MissionGuardValues* g);
   void EvaluateAscentGuards(const MissionObservation& observation, MissionGuardValues* g);
+  /// Every corner of the target's marker switch_image_margin_rad inside each image edge.
+  bool TargetWellInsideTheImage(const MissionObservation& observation);
   void Enter(const PhaseTransition& next, const MissionObservation& observation);
   void Command(const MissionObservation& observation);
   void CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
@@ -170,6 +172,8 @@ class Mission {
   std::unique_ptr<BarrierFunction> ascending_barrier_;   // take-off and ascending
   std::unique_ptr<BarrierFunction> takeoff_barrier_;     // take-off instead, when not null
   std::unique_ptr<BarrierFunction> descending_fov_;      // the target marker's rows, or null
+  std::unique_ptr<BarrierFunction> switch_image_;        // the switching guard's, or null
+  BarrierRows switch_image_rows_;
   FilterRows<CbfRow> extra_rows_;  // this step's rows beside the barrier's
   BarrierRows fov_rows_;           // the target marker's rows before their robust form
   std::unique_ptr<BarrierFunction> descending_barrier_;  // approaching and landing

@@ -25,6 +25,11 @@ std::unique_ptr<BarrierFunction> MakeTakeOffBarrier(const MissionParams& params,
 /// params.descending_fov_rows; else null. Its rows go beside the DCBF (docs/rect_fov.md).
 std::unique_ptr<BarrierFunction> MakeDescendingFovBarrier(const MissionParams& params);
 
+/// The same corners with params.switch_image_margin_rad inside each image edge, for the switching
+/// guard (every row >= 0: the whole marker is that far inside the image); null when the margin
+/// is negative (no image test).
+std::unique_ptr<BarrierFunction> MakeSwitchImageBarrier(const MissionParams& params);
+
 /// The barrier of approaching and landing that params.descending_barrier names, with
 /// params.descending_barrier_params; the mission sets its funnel gains at every switch
 /// (BarrierFunction::SetSwitchingParams, eq. K1_K2). Throws std::invalid_argument likewise.

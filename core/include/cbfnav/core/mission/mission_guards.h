@@ -14,7 +14,8 @@ struct MissionGuardValues {
   // Ascending: the switch to approaching.
   /// The target was seen in switch_min_frames consecutive frames, the last one fresh ...
   bool target_tracked = false;
-  /// ... and it is at most switch_max_off_axis_rad off the camera's axis.
+  /// ... and it is at most switch_max_off_axis_rad off the camera's axis, with every corner of
+  /// its marker switch_image_margin_rad inside each edge of the image.
   bool target_switchable = false;
   /// At the ceiling, the filtered command has made no headway for ascent_stall_time_s: the
   /// visual lock and the ceiling allow the drone no farther.

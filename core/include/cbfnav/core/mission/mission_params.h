@@ -51,6 +51,12 @@ struct MissionParams {
   /// ... with the target at most this far off the camera's axis, rad: flying on brings it toward
   /// the axis, unless the ascent has stalled (then any tracked target is taken).
   double switch_max_off_axis_rad = 25.0 * std::numbers::pi / 180.0;
+  /// ... and with every corner of the target's marker this far inside each edge of the camera's
+  /// rectangular image, rad (rect_fov's edges, docs/rect_fov.md): the approach's first
+  /// acceleration tilts the camera, and a marker taken at the image's edge may then leave it.
+  /// Negative (the default): no image test, the cone alone (the paper's rule). 6 degrees changed
+  /// nothing measurable on the nominal campaign (docs/rect_fov.md), so it stays off.
+  double switch_image_margin_rad = -1.0;
   /// The ascent has stalled when, at the ceiling, the drone has got no farther from the base
   /// along the a-priori direction by this much, m, ...
   double ascent_stall_distance_m = 0.1;
