@@ -1,6 +1,8 @@
 #include "cbfnav/sim/camera/marker_scene_renderer.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -30,14 +32,14 @@ struct PadMarker {
   float half_texture_m = 0.0f;
   float corner_offset_texels = 0.0f;  // continuous coordinate of the marker edge
   float inverse_texel = 0.0f;         // 1 / texel size, 1/m
-  float inverse_f_texel = 0.0f;       // 1 / (focal length x texel size)
-  MipTexture texture;
+  MipTexture texture;                 // of one shape for all of a layout's markers
 };
 
 struct Pad {
   Eigen::Isometry3d T_W_L;
   float pad_min[2], pad_max[2];      // white quiet zone, in L
   float plate_min[2], plate_max[2];  // dark robot top, in L
+  float inverse_f_texel = 0.0f;      // 1 / (focal length x the markers' texel size)
   std::vector<PadMarker> markers;
   // A grid over the white pad: per cell, the markers (in list order) whose texture square may
   // cover a point of it, so a pixel tests one or two markers instead of all.
@@ -90,6 +92,258 @@ PlaneInCamera ToCamera(const Eigen::Isometry3d& T_Copt_P) {
   return p;
 }
 
+// Where a pad's plate can appear in a frame: its outline on the ray plane z = 1 of Copt (the
+// rays [x, y, 1] that meet the plate lie inside it), or everywhere when a corner of the plate
+// is near or behind the camera's plane (the outline is then unbounded).
+struct PlateOutline {
+  bool everywhere = true;
+  std::array<Eigen::Vector2d, 4> corners;  // a convex quadrilateral, in order
+};
+
+PlateOutline OutlineOnRayPlane(const Eigen::Isometry3d& T_Copt_L, const Pad& pad) {
+  constexpr double kMinDepth = 0.01;  // m
+  PlateOutline outline;
+  const double x[4] = {pad.plate_min[0], pad.plate_max[0], pad.plate_max[0], pad.plate_min[0]};
+  const double y[4] = {pad.plate_min[1], pad.plate_min[1], pad.plate_max[1], pad.plate_max[1]};
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d p = T_Copt_L * Eigen::Vector3d(x[k], y[k], 0.0);
+    if (p.z() < kMinDepth) return outline;
+    outline.corners[k] = p.head<2>() / p.z();
+  }
+  outline.everywhere = false;
+  return outline;
+}
+
+// The x extent [lo, hi] of a convex outline within the band y0 <= y <= y1 (lo > hi: the band
+// misses it). The extremes lie at the ends of the edges' parts inside the band.
+std::pair<double, double> XExtentInBand(const std::array<Eigen::Vector2d, 4>& corners, double y0,
+                                        double y1) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d& p = corners[k];
+    const Eigen::Vector2d& q = corners[(k + 1) % 4];
+    double t0 = 0.0, t1 = 1.0;  // the edge p + t (q - p) within the band
+    const double dy = q.y() - p.y();
+    if (dy == 0.0) {
+      if (p.y() < y0 || p.y() > y1) continue;
+    } else {
+      const double ta = (y0 - p.y()) / dy, tb = (y1 - p.y()) / dy;
+      t0 = std::max(t0, std::min(ta, tb));
+      t1 = std::min(t1, std::max(ta, tb));
+      if (t0 > t1) continue;
+    }
+    for (const double t : {t0, t1}) {
+      const double xt = p.x() + t * (q.x() - p.x());
+      lo = std::min(lo, xt);
+      hi = std::max(hi, xt);
+    }
+  }
+  return {lo, hi};
+}
+
+constexpr float kSkyAlbedo = 0.4f;  // nothing hit (horizon): overcast sky seen through haze
+constexpr int kSpanPixels = 256;    // pixels of a row shaded together
+static_assert(kSpanPixels <= internal::BilinearTaps::kMax);
+// Beyond a plate's outline, on the ray plane (~0.3 px at f = 320): far more than the float
+// intersection's rounding, so a pixel left out would have missed the plate anyway.
+constexpr double kOutlineMargin = 1e-3;
+
+// What shading needs of a frame besides the scene.
+struct FrameShading {
+  PlaneInCamera ground;
+  float white = 0.0f, plate = 0.0f, gain = 0.0f;
+  float ground_inverse_texel = 0.0f, ground_inverse_f_texel = 0.0f;
+};
+
+// A run of pixels of one row: their rays and, per pixel, the nearest plate hit so far and the
+// albedo seen.
+struct PixelSpan {
+  const float* ray_x;
+  const float* ray_y;
+  const float* ray_norm15;
+  int size;
+  float depth[kSpanPixels];
+  float albedo[kSpanPixels];
+};
+
+// log2 of the pixel's footprint on a plane hit at distance lambda along the ray, in texels:
+// lambda |r| / (f sqrt(|n.r| / |r|)) / texel.
+inline float Log2Footprint(float lambda, float ray_norm15, float n_r, float inverse_f_texel) {
+  const float x = lambda * ray_norm15 * inverse_f_texel / std::sqrt(std::abs(n_r));
+  return FastLog2(std::max(x, 1e-6f));
+}
+
+// The x extent [lo, hi] on the ray plane where a row's rays (their y within [y_min, y_max]) may
+// meet the plate, margin included (lo > hi: nowhere).
+std::pair<float, float> PlateXOnRow(const PlateOutline& outline, float y_min, float y_max) {
+  constexpr float kInfinity = std::numeric_limits<float>::infinity();
+  if (outline.everywhere) return {-kInfinity, kInfinity};
+  const auto [lo, hi] =
+      XExtentInBand(outline.corners, y_min - kOutlineMargin, y_max + kOutlineMargin);
+  if (lo > hi) return {kInfinity, -kInfinity};
+  return {static_cast<float>(lo - kOutlineMargin), static_cast<float>(hi + kOutlineMargin)};
+}
+
+// The span's pixels [begin, end) whose rays' x lies in the plate's extent on their row (all,
+// when the rays' x is not ordered along the row).
+std::pair<int, int> PlateColumns(std::pair<float, float> plate_x, const PixelSpan& span,
+                                 bool ray_x_increasing) {
+  const auto [lo, hi] = plate_x;
+  if (lo > hi) return {0, 0};
+  if (!ray_x_increasing) return {0, span.size};
+  const float* x = span.ray_x;
+  const int begin = static_cast<int>(std::lower_bound(x, x + span.size, lo) - x);
+  const int end = static_cast<int>(std::upper_bound(x, x + span.size, hi) - x);
+  return {begin, std::max(begin, end)};
+}
+
+// A plane's intersections with the rays r = [x, y, 1] of a span's pixels [begin, end).
+struct PlaneHits {
+  float n_r[kSpanPixels];     // n . r: the ray meets the plane where |n_r| > 1e-6
+  float lambda[kSpanPixels];  // where along r; in front of the camera where > 0
+  float s1[kSpanPixels], s2[kSpanPixels];  // the hit in the plane's coordinates, m
+};
+
+// Every pixel's hit, in a loop the compiler vectorizes (the division is most of a pixel's
+// arithmetic); the dot products summed in Eigen's order (x + (y + z)), so the values are those
+// of the per-pixel Eigen expressions.
+void IntersectPlane(const PlaneInCamera& plane, const PixelSpan& span, int begin, int end,
+                    PlaneHits& hits) {
+  const float nx = plane.n.x(), ny = plane.n.y(), nz = plane.n.z(), n_o = plane.n_o;
+  const float e1x = plane.e1.x(), e1y = plane.e1.y(), e1z = plane.e1.z(), e1_o = plane.e1_o;
+  const float e2x = plane.e2.x(), e2y = plane.e2.y(), e2z = plane.e2.z(), e2_o = plane.e2_o;
+  const float* ray_x = span.ray_x;
+  const float* ray_y = span.ray_y;
+  for (int i = begin; i < end; ++i) {
+    const float x = ray_x[i], y = ray_y[i];
+    const float n_r = nx * x + (ny * y + nz);
+    const float lambda = n_o / n_r;
+    hits.n_r[i] = n_r;
+    hits.lambda[i] = lambda;
+    hits.s1[i] = lambda * (e1x * x + (e1y * y + e1z)) - e1_o;
+    hits.s2[i] = lambda * (e2x * x + (e2y * y + e2z)) - e2_o;
+  }
+}
+
+// The pad's plate, quiet zone and markers on the span's pixels [begin, end), where nearer than
+// what they already see. The markers' texture lookups come after the tests, all at once.
+void ShadePad(const Pad& pad, const PlaneInCamera& plane, const FrameShading& frame, int begin,
+              int end, PixelSpan& span) {
+  PlaneHits hits;
+  IntersectPlane(plane, span, begin, end, hits);
+  // The lookups into the markers' textures: which texture, where, for which pixel.
+  struct Lookups {
+    const MipTexture* texture[kSpanPixels];
+    float cx[kSpanPixels], cy[kSpanPixels];
+    float lambda[kSpanPixels], ray_norm15[kSpanPixels], n_r[kSpanPixels];
+    int pixel[kSpanPixels];
+    int size = 0;
+  } lookups;
+  // The plate and pad tests and the pad's grid cell, for every pixel in a loop the compiler
+  // vectorizes (& rather than &&, no branches); the same tests as one pixel at a time.
+  int in_pad[kSpanPixels], cell[kSpanPixels];
+  const float plate_x0 = pad.plate_min[0], plate_x1 = pad.plate_max[0];
+  const float plate_y0 = pad.plate_min[1], plate_y1 = pad.plate_max[1];
+  const float pad_x0 = pad.pad_min[0], pad_x1 = pad.pad_max[0];
+  const float pad_y0 = pad.pad_min[1], pad_y1 = pad.pad_max[1];
+  const float cell_m = pad.cell_m, white = frame.white, plate_albedo = frame.plate;
+  const int grid_x = pad.grid_x, grid_y = pad.grid_y;
+  for (int i = begin; i < end; ++i) {
+    const float lambda = hits.lambda[i], s1 = hits.s1[i], s2 = hits.s2[i];
+    const int nearer = (std::abs(hits.n_r[i]) >= 1e-6f) & (lambda > 0.0f) &
+                       !(lambda >= span.depth[i]);
+    const int on_plate =
+        !(s1 < plate_x0) & !(s1 > plate_x1) & !(s2 < plate_y0) & !(s2 > plate_y1);
+    const int on_pad = !(s1 < pad_x0) & !(s1 > pad_x1) & !(s2 < pad_y0) & !(s2 > pad_y1);
+    const int hit = nearer & on_plate;
+    const float albedo = on_pad != 0 ? white : plate_albedo;
+    span.depth[i] = hit != 0 ? lambda : span.depth[i];
+    span.albedo[i] = hit != 0 ? albedo : span.albedo[i];
+    in_pad[i] = hit & on_pad;
+    const int gx = std::min(static_cast<int>((s1 - pad_x0) / cell_m), grid_x - 1);
+    const int gy = std::min(static_cast<int>((s2 - pad_y0) / cell_m), grid_y - 1);
+    cell[i] = gy * grid_x + gx;
+  }
+  for (int i = begin; i < end; ++i) {
+    if (in_pad[i] == 0) continue;
+    const float s1 = hits.s1[i], s2 = hits.s2[i];
+    for (int c = pad.cell_start[cell[i]]; c < pad.cell_start[cell[i] + 1]; ++c) {
+      const PadMarker& m = pad.markers[pad.cell_markers[c]];
+      const Eigen::Vector2f a = m.R_L_A.transpose() * (Eigen::Vector2f(s1, s2) - m.centre_L);
+      if (std::abs(a.x()) > m.half_texture_m || std::abs(a.y()) > m.half_texture_m) continue;
+      // Marker frame A: x right, y toward the printed bottom = texture column, row.
+      const int k = lookups.size++;
+      lookups.texture[k] = &m.texture;
+      lookups.cx[k] = (a.x() + m.half_texture_m) * m.inverse_texel;
+      lookups.cy[k] = (a.y() + m.half_texture_m) * m.inverse_texel;
+      lookups.lambda[k] = hits.lambda[i];
+      lookups.ray_norm15[k] = span.ray_norm15[i];
+      lookups.n_r[k] = hits.n_r[i];
+      lookups.pixel[k] = i;
+      break;
+    }
+  }
+  float lod[kSpanPixels], albedo[kSpanPixels];
+  for (int k = 0; k < lookups.size; ++k) {
+    lod[k] = Log2Footprint(lookups.lambda[k], lookups.ray_norm15[k], lookups.n_r[k],
+                           pad.inverse_f_texel);
+  }
+  internal::SampleClampedMany(lookups.texture, lookups.cx, lookups.cy, lod, lookups.size, albedo);
+  for (int k = 0; k < lookups.size; ++k) span.albedo[lookups.pixel[k]] = albedo[k];
+}
+
+// The ground on the span's pixels that met no plate. Level 0 alone is read where the footprint
+// allows (the ground's texels are finer than half a pixel up to ~5 m): its taps for the whole
+// span, vectorized, then its reads for every pixel without a test (wrapped, the taps stay
+// inside the texture even where the ray missed the ground), then the pixels that keep it. A
+// footprint surely that fine needs no logarithm; the others get Sample's test, and the few
+// coarser ones Sample.
+void ShadeGround(const MipTexture& texture, const FrameShading& frame, PixelSpan& span) {
+  PlaneHits hits;
+  IntersectPlane(frame.ground, span, 0, span.size, hits);
+  internal::BilinearTaps taps;
+  taps.Compute<true>(texture.views[0], hits.s1, hits.s2, frame.ground_inverse_texel, span.size);
+  float level0[kSpanPixels];
+  const float* texels = texture.views[0].texels;
+  for (int i = 0; i < span.size; ++i) level0[i] = taps.Read(texels, i);
+  // Log2Footprint's x <= 1.9 (x^2 <= 3.6, rounding aside): FastLog2(x) <= 0.93, below the 1
+  // that the LOD bias takes to level 0.
+  constexpr float kSurelyLevel0 = 3.6f;
+  const float inverse_f_texel = frame.ground_inverse_f_texel;
+  int unsure = 0;
+  for (int i = 0; i < span.size; ++i) {  // & rather than &&: no branches, so it vectorizes
+    const float n_r = hits.n_r[i], lambda = hits.lambda[i];
+    const int ground = (span.depth[i] == std::numeric_limits<float>::max()) &
+                       (std::abs(n_r) > 1e-6f) & (lambda > 0.0f);
+    const float w = lambda * span.ray_norm15[i] * inverse_f_texel;
+    const int fine = w * w <= kSurelyLevel0 * std::abs(n_r);
+    span.albedo[i] = (ground & fine) != 0 ? level0[i] : span.albedo[i];
+    unsure += ground & (1 - fine);
+  }
+  for (int i = 0; unsure > 0 && i < span.size; ++i) {
+    const float n_r = hits.n_r[i], lambda = hits.lambda[i];
+    const float w = lambda * span.ray_norm15[i] * inverse_f_texel;
+    if (span.depth[i] != std::numeric_limits<float>::max() || !(std::abs(n_r) > 1e-6f) ||
+        !(lambda > 0.0f) || w * w <= kSurelyLevel0 * std::abs(n_r)) {
+      continue;
+    }
+    const float lod = Log2Footprint(lambda, span.ray_norm15[i], n_r, inverse_f_texel);
+    span.albedo[i] = lod + internal::kLodBias > 0.0f
+                         ? Sample(texture, hits.s1[i] * frame.ground_inverse_texel,
+                                  hits.s2[i] * frame.ground_inverse_texel, lod, true)
+                         : level0[i];
+  }
+}
+
+// cv::saturate_cast<uchar>(x) in a form the compiler vectorizes: clamping to [0, 255] before
+// rounding gives the same byte (both bounds are integers), and adding and subtracting 1.5 2^23
+// rounds to the nearest integer, ties to even, as cvRound does.
+inline std::uint8_t ToByte(float x) {
+  constexpr float kRound = 12582912.0f;
+  const float clamped = std::min(std::max(x, 0.0f), 255.0f);
+  return static_cast<std::uint8_t>(static_cast<int>((clamped + kRound) - kRound));
+}
+
 cv::Mat MakeGroundTexture(std::uint64_t seed) {
   // Concrete-like: noise at several scales, albedo 0.25 .. 0.55.
   cv::RNG rng(seed ^ 0x9e3779b97f4a7c15ULL);
@@ -120,9 +374,39 @@ struct MarkerSceneRenderer::Scene {
   // Per pixel, computed once: the normalized ray [x, y, 1] in Copt and |ray|^1.5 (the
   // footprint's dependence on the ray's obliquity).
   cv::Mat ray_x, ray_y, ray_norm15;  // CV_32F
+  // Per row: the extent of its rays' y (a distorted lens bends rows), and whether the rays' x
+  // grows along every row (so a plate's columns are found by bisection).
+  std::vector<float> row_y_min, row_y_max;
+  bool ray_x_increasing = false;
   // Standard normal read noise, drawn once; each frame's rows start at random offsets.
   std::vector<float> noise_table;
   cv::RNG rng;
+  // Per frame, kept to reuse their memory.
+  std::vector<PlaneInCamera> pad_planes;
+  std::vector<std::pair<float, float>> plate_x;  // PlateXOnRow of pad p, row v at p * rows + v
+  cv::Mat radiance;                             // CV_32F
+
+  // Row v's albedos times the gain. Per span of pixels: each pad on the pixels its plate may
+  // cover (pads in list order, the nearest hit kept), then the ground on the rest.
+  void ShadeRow(int v, const FrameShading& frame, float* out) const {
+    const int width = ray_x.cols;
+    for (int u0 = 0; u0 < width; u0 += kSpanPixels) {
+      PixelSpan span;  // its arrays filled below, not zeroed first
+      span.ray_x = ray_x.ptr<float>(v) + u0;
+      span.ray_y = ray_y.ptr<float>(v) + u0;
+      span.ray_norm15 = ray_norm15.ptr<float>(v) + u0;
+      span.size = std::min(kSpanPixels, width - u0);
+      std::fill_n(span.depth, span.size, std::numeric_limits<float>::max());
+      std::fill_n(span.albedo, span.size, kSkyAlbedo);
+      for (std::size_t p = 0; p < pads.size(); ++p) {
+        const auto [begin, end] =
+            PlateColumns(plate_x[p * ray_x.rows + v], span, ray_x_increasing);
+        ShadePad(pads[p], pad_planes[p], frame, begin, end, span);
+      }
+      ShadeGround(ground, frame, span);
+      for (int i = 0; i < span.size; ++i) out[u0 + i] = span.albedo[i] * frame.gain;
+    }
+  }
 };
 
 MarkerSceneRenderer::~MarkerSceneRenderer() = default;
@@ -163,7 +447,7 @@ MarkerSceneRenderer::MarkerSceneRenderer(const estimation::CameraModel& camera,
       cv::Mat albedo;
       padded.convertTo(albedo, CV_32F, (white - black) / 255.0, black);
       pm.texture.texel_m = layout.marker_size_m / side_texels;
-      pm.texture.Build(albedo, 8);
+      pm.texture.Build(albedo, 8, kTexelsPerCell);  // level 0: one value a cell
       pm.half_texture_m =
           static_cast<float>(0.5 * layout.marker_size_m + margin * pm.texture.texel_m);
       pm.corner_offset_texels = static_cast<float>(margin);
@@ -186,13 +470,20 @@ MarkerSceneRenderer::MarkerSceneRenderer(const estimation::CameraModel& camera,
     scene_->pads.push_back(std::move(pad));
   }
   scene_->ground.Build(MakeGroundTexture(options.seed), 8);
+  for (const internal::MipLevel& level : scene_->ground.views) {
+    // The ground wraps by masking, and its rows are found by shifting.
+    if (!std::has_single_bit(static_cast<unsigned>(level.cols)) ||
+        !std::has_single_bit(static_cast<unsigned>(level.rows)) || level.stride_shift < 0) {
+      throw std::logic_error("MarkerSceneRenderer: the ground texture's sizes must be powers of 2");
+    }
+  }
   scene_->ground.texel_m = options.ground_texel_m;
   const CameraIntrinsics& intrinsics = camera_.intrinsics();
   const float f = static_cast<float>(0.5 * (intrinsics.fx_px + intrinsics.fy_px));
   for (Pad& pad : scene_->pads) {
     for (PadMarker& m : pad.markers) {
       m.inverse_texel = static_cast<float>(1.0 / m.texture.texel_m);
-      m.inverse_f_texel = m.inverse_texel / f;
+      pad.inverse_f_texel = m.inverse_texel / f;  // the layout's markers share their texel size
     }
   }
 
@@ -219,6 +510,15 @@ MarkerSceneRenderer::MarkerSceneRenderer(const estimation::CameraModel& camera,
       scene_->ray_norm15.at<float>(v, u) = norm * std::sqrt(norm);
     }
   }
+  scene_->ray_x_increasing = true;
+  for (int v = 0; v < k.height_px; ++v) {
+    const float* x = scene_->ray_x.ptr<float>(v);
+    const float* y = scene_->ray_y.ptr<float>(v);
+    const auto [y_min, y_max] = std::minmax_element(y, y + k.width_px);
+    scene_->row_y_min.push_back(*y_min);
+    scene_->row_y_max.push_back(*y_max);
+    for (int u = 1; u < k.width_px; ++u) scene_->ray_x_increasing &= x[u - 1] < x[u];
+  }
   // Four images' worth of noise: rows of a frame start at independent random offsets.
   scene_->noise_table.resize(static_cast<std::size_t>(4 * k.width_px) * k.height_px);
   cv::Mat table(1, static_cast<int>(scene_->noise_table.size()), CV_32F,
@@ -228,85 +528,36 @@ MarkerSceneRenderer::MarkerSceneRenderer(const estimation::CameraModel& camera,
 
 cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const RenderEffects& effects) {
   const CameraIntrinsics& k = camera_.intrinsics();
+  Scene& scene = *scene_;
   const Eigen::Isometry3d T_Copt_W = (T_W_D * camera_.mount().T_D_Copt()).inverse();
-  std::vector<PlaneInCamera> pad_planes;
-  for (const Pad& pad : scene_->pads) pad_planes.push_back(ToCamera(T_Copt_W * pad.T_W_L));
+  std::vector<PlaneInCamera>& pad_planes = scene.pad_planes;
+  pad_planes.clear();
+  scene.plate_x.clear();
+  for (const Pad& pad : scene.pads) {
+    const Eigen::Isometry3d T_Copt_L = T_Copt_W * pad.T_W_L;
+    pad_planes.push_back(ToCamera(T_Copt_L));
+    const PlateOutline outline = OutlineOnRayPlane(T_Copt_L, pad);
+    for (int v = 0; v < k.height_px; ++v) {
+      scene.plate_x.push_back(PlateXOnRow(outline, scene.row_y_min[v], scene.row_y_max[v]));
+    }
+  }
   Eigen::Isometry3d T_W_G = Eigen::Isometry3d::Identity();
   T_W_G.translation().z() = options_.ground_z_W_m;
-  const PlaneInCamera ground = ToCamera(T_Copt_W * T_W_G);
 
+  FrameShading frame;
+  frame.ground = ToCamera(T_Copt_W * T_W_G);
+  const PlaneInCamera& ground = frame.ground;
   const float f = static_cast<float>(0.5 * (k.fx_px + k.fy_px));
-  const float white = static_cast<float>(options_.white_albedo);
-  const float plate = static_cast<float>(options_.plate_albedo);
-  const float gain = static_cast<float>(255.0 * effects.exposure_gain);
-  const Scene& scene = *scene_;
-  const float ground_inverse_texel = static_cast<float>(1.0 / scene.ground.texel_m);
-  const float ground_inverse_f_texel = ground_inverse_texel / f;
-  cv::Mat radiance(k.height_px, k.width_px, CV_32F);
+  frame.white = static_cast<float>(options_.white_albedo);
+  frame.plate = static_cast<float>(options_.plate_albedo);
+  frame.gain = static_cast<float>(255.0 * effects.exposure_gain);
+  frame.ground_inverse_texel = static_cast<float>(1.0 / scene.ground.texel_m);
+  frame.ground_inverse_f_texel = frame.ground_inverse_texel / f;
+  scene.radiance.create(k.height_px, k.width_px, CV_32F);
+  cv::Mat& radiance = scene.radiance;
 
   auto shade_rows = [&](const cv::Range& rows) {
-    for (int v = rows.start; v < rows.end; ++v) {
-      const float* rx = scene.ray_x.ptr<float>(v);
-      const float* ry = scene.ray_y.ptr<float>(v);
-      const float* rn15 = scene.ray_norm15.ptr<float>(v);
-      float* out = radiance.ptr<float>(v);
-      for (int u = 0; u < k.width_px; ++u) {
-        const Eigen::Vector3f r(rx[u], ry[u], 1.0f);
-        float best = std::numeric_limits<float>::max();
-        float albedo = 0.4f;  // nothing hit (horizon): overcast sky seen through haze
-        // log2 of the pixel's footprint on a plane hit at distance lambda along the ray, in
-        // texels: lambda |r| / (f sqrt(|n.r| / |r|)) / texel.
-        auto log2_footprint = [&](float lambda, float n_r, float inverse_f_texel) {
-          const float x = lambda * rn15[u] * inverse_f_texel / std::sqrt(std::abs(n_r));
-          return FastLog2(std::max(x, 1e-6f));
-        };
-        for (std::size_t p = 0; p < scene.pads.size(); ++p) {
-          const PlaneInCamera& plane = pad_planes[p];
-          const float n_r = plane.n.dot(r);
-          if (std::abs(n_r) < 1e-6f) continue;
-          const float lambda = plane.n_o / n_r;
-          if (!(lambda > 0.0f) || lambda >= best) continue;
-          const float s1 = lambda * plane.e1.dot(r) - plane.e1_o;
-          const float s2 = lambda * plane.e2.dot(r) - plane.e2_o;
-          const Pad& pad = scene.pads[p];
-          if (s1 < pad.plate_min[0] || s1 > pad.plate_max[0] || s2 < pad.plate_min[1] ||
-              s2 > pad.plate_max[1]) {
-            continue;
-          }
-          best = lambda;
-          if (s1 < pad.pad_min[0] || s1 > pad.pad_max[0] || s2 < pad.pad_min[1] ||
-              s2 > pad.pad_max[1]) {
-            albedo = plate;
-            continue;
-          }
-          albedo = white;
-          const int gx = std::min(static_cast<int>((s1 - pad.pad_min[0]) / pad.cell_m), pad.grid_x - 1);
-          const int gy = std::min(static_cast<int>((s2 - pad.pad_min[1]) / pad.cell_m), pad.grid_y - 1);
-          const int cell = gy * pad.grid_x + gx;
-          for (int c = pad.cell_start[cell]; c < pad.cell_start[cell + 1]; ++c) {
-            const PadMarker& m = pad.markers[pad.cell_markers[c]];
-            const Eigen::Vector2f a = m.R_L_A.transpose() * (Eigen::Vector2f(s1, s2) - m.centre_L);
-            if (std::abs(a.x()) > m.half_texture_m || std::abs(a.y()) > m.half_texture_m) continue;
-            // Marker frame A: x right, y toward the printed bottom = texture column, row.
-            const float cx = (a.x() + m.half_texture_m) * m.inverse_texel;
-            const float cy = (a.y() + m.half_texture_m) * m.inverse_texel;
-            albedo = Sample(m.texture, cx, cy, log2_footprint(lambda, n_r, m.inverse_f_texel), false);
-            break;
-          }
-        }
-        if (best == std::numeric_limits<float>::max()) {
-          const float n_r = ground.n.dot(r);
-          const float lambda = std::abs(n_r) > 1e-6f ? ground.n_o / n_r : -1.0f;
-          if (lambda > 0.0f) {
-            const float s1 = lambda * ground.e1.dot(r) - ground.e1_o;
-            const float s2 = lambda * ground.e2.dot(r) - ground.e2_o;
-            albedo = Sample(scene.ground, s1 * ground_inverse_texel, s2 * ground_inverse_texel,
-                            log2_footprint(lambda, n_r, ground_inverse_f_texel), true);
-          }
-        }
-        out[u] = albedo * gain;
-      }
-    }
+    for (int v = rows.start; v < rows.end; ++v) scene.ShadeRow(v, frame, radiance.ptr<float>(v));
   };
   if (options_.parallel) {
     cv::parallel_for_(cv::Range(0, k.height_px), shade_rows);
@@ -361,15 +612,16 @@ cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const Render
   // 8 bits in one pass.
   cv::Mat image(radiance.size(), CV_8U);
   const float sigma = static_cast<float>(options_.noise_sigma_dn);
-  const int table_rows = static_cast<int>(scene_->noise_table.size()) - radiance.cols;
+  const int width = radiance.cols;  // a local: the byte stores could alias the Mat's fields
+  const int table_rows = static_cast<int>(scene_->noise_table.size()) - width;
   for (int v = 0; v < radiance.rows; ++v) {
     const float* in = radiance.ptr<float>(v);
     uchar* px = image.ptr<uchar>(v);
     if (sigma > 0.0f) {
       const float* noise = scene_->noise_table.data() + scene_->rng.uniform(0, table_rows);
-      for (int u = 0; u < radiance.cols; ++u) px[u] = cv::saturate_cast<uchar>(in[u] + sigma * noise[u]);
+      for (int u = 0; u < width; ++u) px[u] = ToByte(in[u] + sigma * noise[u]);
     } else {
-      for (int u = 0; u < radiance.cols; ++u) px[u] = cv::saturate_cast<uchar>(in[u]);
+      for (int u = 0; u < width; ++u) px[u] = ToByte(in[u]);
     }
   }
   return image;
