@@ -42,35 +42,58 @@ struct Pad {
   float inverse_f_texel = 0.0f;      // 1 / (focal length x the markers' texel size)
   std::vector<PadMarker> markers;
   // A grid over the white pad: per cell, the markers (in list order) whose texture square may
-  // cover a point of it, so a pixel tests one or two markers instead of all.
+  // cover a point of it, so a pixel tests one marker or two instead of all; and whether the
+  // first of them covers all of it (then it is every point's first covering marker, untested).
   float cell_m = 1.0f;
   int grid_x = 0, grid_y = 0;
   std::vector<int> cell_start;  // grid_x * grid_y + 1 offsets into cell_markers
   std::vector<int> cell_markers;
+  std::vector<std::uint8_t> cell_covered;
 
   void BuildGrid() {
+    // Beyond the cells and within the squares, m: far more than the rounding of a pixel's hit,
+    // of its cell and of its test against a square, all in float.
+    constexpr float kMargin = 1e-4f;
     float half = 0.0f;
     for (const PadMarker& m : markers) half = std::max(half, m.half_texture_m);
-    cell_m = std::max(half, 1e-3f);
+    // A quarter of a texture's half side: most cells lie in one marker's square.
+    cell_m = std::max(0.25f * half, 1e-3f);
     grid_x = std::max(1, static_cast<int>(std::ceil((pad_max[0] - pad_min[0]) / cell_m)));
     grid_y = std::max(1, static_cast<int>(std::ceil((pad_max[1] - pad_min[1]) / cell_m)));
     cell_start.assign(1, 0);
     cell_markers.clear();
+    cell_covered.clear();
     for (int gy = 0; gy < grid_y; ++gy) {
       for (int gx = 0; gx < grid_x; ++gx) {
-        const float x0 = pad_min[0] + gx * cell_m, y0 = pad_min[1] + gy * cell_m;
+        const Eigen::Vector2f lo(pad_min[0] + gx * cell_m - kMargin,
+                                 pad_min[1] + gy * cell_m - kMargin);
+        const Eigen::Vector2f hi = lo + Eigen::Vector2f::Constant(cell_m + 2.0f * kMargin);
         for (int k = 0; k < static_cast<int>(markers.size()); ++k) {
-          // The texture square lies within its circumscribed circle: keep the marker when that
-          // circle reaches the cell.
+          // The square's bounding box in L (its half extents |R| h) against the cell's.
           const PadMarker& m = markers[k];
-          const float r = m.half_texture_m * 1.4143f;
-          const float dx = std::max({x0 - m.centre_L.x(), 0.0f, m.centre_L.x() - x0 - cell_m});
-          const float dy = std::max({y0 - m.centre_L.y(), 0.0f, m.centre_L.y() - y0 - cell_m});
-          if (dx * dx + dy * dy <= r * r) cell_markers.push_back(k);
+          const Eigen::Vector2f extent = m.R_L_A.cwiseAbs().rowwise().sum() * m.half_texture_m;
+          if (((m.centre_L - extent).array() <= hi.array()).all() &&
+              ((m.centre_L + extent).array() >= lo.array()).all()) {
+            cell_markers.push_back(k);
+          }
         }
+        const bool any = static_cast<int>(cell_markers.size()) > cell_start.back();
+        cell_covered.push_back(any && Covers(markers[cell_markers[cell_start.back()]], lo, hi,
+                                             kMargin));
         cell_start.push_back(static_cast<int>(cell_markers.size()));
       }
     }
+  }
+
+  // Whether the marker's square, less the margin, holds the box lo..hi (its four corners).
+  static bool Covers(const PadMarker& m, const Eigen::Vector2f& lo, const Eigen::Vector2f& hi,
+                     float margin) {
+    for (const Eigen::Vector2f& corner : {lo, Eigen::Vector2f(hi.x(), lo.y()), hi,
+                                          Eigen::Vector2f(lo.x(), hi.y())}) {
+      const Eigen::Vector2f a = m.R_L_A.transpose() * (corner - m.centre_L);
+      if (a.cwiseAbs().maxCoeff() > m.half_texture_m - margin) return false;
+    }
+    return true;
   }
 };
 
@@ -267,10 +290,14 @@ void ShadePad(const Pad& pad, const PlaneInCamera& plane, const FrameShading& fr
   for (int i = begin; i < end; ++i) {
     if (in_pad[i] == 0) continue;
     const float s1 = hits.s1[i], s2 = hits.s2[i];
+    const bool covered = pad.cell_covered[cell[i]] != 0;
     for (int c = pad.cell_start[cell[i]]; c < pad.cell_start[cell[i] + 1]; ++c) {
       const PadMarker& m = pad.markers[pad.cell_markers[c]];
       const Eigen::Vector2f a = m.R_L_A.transpose() * (Eigen::Vector2f(s1, s2) - m.centre_L);
-      if (std::abs(a.x()) > m.half_texture_m || std::abs(a.y()) > m.half_texture_m) continue;
+      if (!covered &&
+          (std::abs(a.x()) > m.half_texture_m || std::abs(a.y()) > m.half_texture_m)) {
+        continue;
+      }
       // Marker frame A: x right, y toward the printed bottom = texture column, row.
       const int k = lookups.size++;
       lookups.texture[k] = &m.texture;
@@ -292,39 +319,44 @@ void ShadePad(const Pad& pad, const PlaneInCamera& plane, const FrameShading& fr
   for (int k = 0; k < lookups.size; ++k) span.albedo[lookups.pixel[k]] = albedo[k];
 }
 
-// The ground on the span's pixels that met no plate. Level 0 alone is read where the footprint
-// allows (the ground's texels are finer than half a pixel up to ~5 m): its taps for the whole
-// span, vectorized, then its reads for every pixel without a test (wrapped, the taps stay
-// inside the texture even where the ray missed the ground), then the pixels that keep it. A
-// footprint surely that fine needs no logarithm; the others get Sample's test, and the few
-// coarser ones Sample.
+// The ground on the span's pixels that met no plate (those from the first to the last of them).
+// Level 0 alone is read where the footprint allows (the ground's texels are finer than half a
+// pixel up to ~5 m): its taps, vectorized, then its reads for every pixel without a test
+// (wrapped, the taps stay inside the texture even where the ray missed the ground), then the
+// pixels that keep it. A footprint surely that fine needs no logarithm; the others get
+// Sample's test, and the few coarser ones Sample.
 void ShadeGround(const MipTexture& texture, const FrameShading& frame, PixelSpan& span) {
+  constexpr float kNoHit = std::numeric_limits<float>::max();
+  int begin = 0, end = span.size;
+  while (begin < end && span.depth[begin] != kNoHit) ++begin;
+  while (end > begin && span.depth[end - 1] != kNoHit) --end;
+  if (begin == end) return;
   PlaneHits hits;
-  IntersectPlane(frame.ground, span, 0, span.size, hits);
+  IntersectPlane(frame.ground, span, begin, end, hits);
   internal::BilinearTaps taps;
-  taps.Compute<true>(texture.views[0], hits.s1, hits.s2, frame.ground_inverse_texel, span.size);
+  taps.Compute<true>(texture.views[0], hits.s1, hits.s2, frame.ground_inverse_texel, begin, end);
   float level0[kSpanPixels];
   const float* texels = texture.views[0].texels;
-  for (int i = 0; i < span.size; ++i) level0[i] = taps.Read(texels, i);
+  for (int i = begin; i < end; ++i) level0[i] = taps.Read(texels, i);
   // Log2Footprint's x <= 1.9 (x^2 <= 3.6, rounding aside): FastLog2(x) <= 0.93, below the 1
   // that the LOD bias takes to level 0.
   constexpr float kSurelyLevel0 = 3.6f;
   const float inverse_f_texel = frame.ground_inverse_f_texel;
   int unsure = 0;
-  for (int i = 0; i < span.size; ++i) {  // & rather than &&: no branches, so it vectorizes
+  for (int i = begin; i < end; ++i) {  // & rather than &&: no branches, so it vectorizes
     const float n_r = hits.n_r[i], lambda = hits.lambda[i];
-    const int ground = (span.depth[i] == std::numeric_limits<float>::max()) &
-                       (std::abs(n_r) > 1e-6f) & (lambda > 0.0f);
+    const int ground = (span.depth[i] == kNoHit) & (std::abs(n_r) > 1e-6f) & (lambda > 0.0f);
     const float w = lambda * span.ray_norm15[i] * inverse_f_texel;
     const int fine = w * w <= kSurelyLevel0 * std::abs(n_r);
-    span.albedo[i] = (ground & fine) != 0 ? level0[i] : span.albedo[i];
+    const float seen = span.albedo[i], ground_albedo = level0[i];  // both read: no branch
+    span.albedo[i] = (ground & fine) != 0 ? ground_albedo : seen;
     unsure += ground & (1 - fine);
   }
-  for (int i = 0; unsure > 0 && i < span.size; ++i) {
+  for (int i = begin; unsure > 0 && i < end; ++i) {
     const float n_r = hits.n_r[i], lambda = hits.lambda[i];
     const float w = lambda * span.ray_norm15[i] * inverse_f_texel;
-    if (span.depth[i] != std::numeric_limits<float>::max() || !(std::abs(n_r) > 1e-6f) ||
-        !(lambda > 0.0f) || w * w <= kSurelyLevel0 * std::abs(n_r)) {
+    if (span.depth[i] != kNoHit || !(std::abs(n_r) > 1e-6f) || !(lambda > 0.0f) ||
+        w * w <= kSurelyLevel0 * std::abs(n_r)) {
       continue;
     }
     const float lod = Log2Footprint(lambda, span.ray_norm15[i], n_r, inverse_f_texel);

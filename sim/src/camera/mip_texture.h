@@ -124,18 +124,20 @@ inline float Bilinear(const MipLevel& m, float x, float y, bool wrap) {
   return Read(m.texels, wrap ? TapAt<true>(m, x, y) : TapAt<false>(m, x, y));
 }
 
-// The taps of a run of lookups at one level (of one texture, or of textures of one shape) at
-// level-0 continuous coordinates (scale x[i], scale y[i]), in a loop the compiler vectorizes;
-// then each lookup's read, from its own texture's texels. The arithmetic is Sample's.
+// The taps of lookups [begin, end) at one level (of one texture, or of textures of one shape)
+// at level-0 continuous coordinates (scale x[i], scale y[i]), in a loop the compiler
+// vectorizes; then each lookup's read, from its own texture's texels. The arithmetic is
+// Sample's.
 struct BilinearTaps {
   static constexpr int kMax = 256;
   int top[kMax], bottom[kMax], left[kMax], right[kMax];
   float fx[kMax], fy[kMax];
 
   template <bool kWrap>
-  void Compute(const MipLevel& m, const float* x, const float* y, float scale, int n) {
+  void Compute(const MipLevel& m, const float* x, const float* y, float scale, int begin,
+               int end) {
     const MipLevel level = m;  // a copy: the stores below could alias m for the compiler
-    for (int i = 0; i < n; ++i) {
+    for (int i = begin; i < end; ++i) {
       const BilinearTap t = TapAt<kWrap>(level, (x[i] * scale - 0.5f) * level.inverse_scale,
                                          (y[i] * scale - 0.5f) * level.inverse_scale);
       top[i] = t.top;
@@ -210,8 +212,8 @@ inline void SampleClampedMany(const MipTexture* const* textures, const float* cx
   }
   const int l0 = lowest, l1 = std::min(l0 + 1, last);
   BilinearTaps taps0, taps1;
-  taps0.Compute<false>(shape.views[l0], cx, cy, 1.0f, n);
-  if (l1 != l0) taps1.Compute<false>(shape.views[l1], cx, cy, 1.0f, n);
+  taps0.Compute<false>(shape.views[l0], cx, cy, 1.0f, 0, n);
+  if (l1 != l0) taps1.Compute<false>(shape.views[l1], cx, cy, 1.0f, 0, n);
   for (int k = 0; k < n; ++k) {
     const float a = taps0.Read(textures[k]->views[l0].texels, k);
     const float weight = level[k] - static_cast<float>(l0);
