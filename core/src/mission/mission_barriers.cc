@@ -46,6 +46,9 @@ std::unique_ptr<BarrierFunction> MakeTakeOffBarrier(const MissionParams& params,
   return MakeAscendingBarrier(cone);
 }
 
+namespace {
+
+// rect_fov over the target marker's corners in T, as seen through the mission's camera.
 std::unique_ptr<BarrierFunction> MakeTargetImageBarrier(const MissionParams& params,
                                                         double angle_margin_rad) {
   const Eigen::Vector3d& p_D_C = params.vcbf.p_D_C;
@@ -56,6 +59,8 @@ std::unique_ptr<BarrierFunction> MakeTargetImageBarrier(const MissionParams& par
                                   {"y_max_m", {0.005}},
                                   {"angle_margin_rad", {angle_margin_rad}}});
 }
+
+}  // namespace
 
 std::unique_ptr<BarrierFunction> MakeDescendingFovBarrier(const MissionParams& params) {
   if (!params.descending_fov_rows) return nullptr;
