@@ -248,23 +248,17 @@ void IntersectPlane(const PlaneInCamera& plane, const PixelSpan& span, int begin
   }
 }
 
-// The pad's plate, quiet zone and markers on the span's pixels [begin, end), where nearer than
-// what they already see. The markers' texture lookups come after the tests, all at once.
-void ShadePad(const Pad& pad, const PlaneInCamera& plane, const FrameShading& frame, int begin,
-              int end, PixelSpan& span) {
-  PlaneHits hits;
-  IntersectPlane(plane, span, begin, end, hits);
-  // The lookups into the markers' textures: which texture, where, for which pixel.
-  struct Lookups {
-    const MipTexture* texture[kSpanPixels];
-    float cx[kSpanPixels], cy[kSpanPixels];
-    float lambda[kSpanPixels], ray_norm15[kSpanPixels], n_r[kSpanPixels];
-    int pixel[kSpanPixels];
-    int size = 0;
-  } lookups;
-  // The plate and pad tests and the pad's grid cell, for every pixel in a loop the compiler
-  // vectorizes (& rather than &&, no branches); the same tests as one pixel at a time.
+// Per pixel of a span, the tests of a pad's plate: whether it hit the white pad nearer than what
+// it saw so far, and the pad's grid cell there.
+struct PadTests {
   int in_pad[kSpanPixels], cell[kSpanPixels];
+};
+
+// The plate's and the pad's albedos and depths on the span's pixels [begin, end) where nearer
+// than what they saw, and the PadTests. One loop for all pixels, which the compiler vectorizes
+// (& rather than &&, no branches); the tests are those of one pixel at a time.
+void ShadePlate(const Pad& pad, const FrameShading& frame, const PlaneHits& hits, int begin,
+                int end, PixelSpan& span, PadTests& tests) {
   const float plate_x0 = pad.plate_min[0], plate_x1 = pad.plate_max[0];
   const float plate_y0 = pad.plate_min[1], plate_y1 = pad.plate_max[1];
   const float pad_x0 = pad.pad_min[0], pad_x1 = pad.pad_max[0];
@@ -282,16 +276,33 @@ void ShadePad(const Pad& pad, const PlaneInCamera& plane, const FrameShading& fr
     const float albedo = on_pad != 0 ? white : plate_albedo;
     span.depth[i] = hit != 0 ? lambda : span.depth[i];
     span.albedo[i] = hit != 0 ? albedo : span.albedo[i];
-    in_pad[i] = hit & on_pad;
+    tests.in_pad[i] = hit & on_pad;
     const int gx = std::min(static_cast<int>((s1 - pad_x0) / cell_m), grid_x - 1);
     const int gy = std::min(static_cast<int>((s2 - pad_y0) / cell_m), grid_y - 1);
-    cell[i] = gy * grid_x + gx;
+    tests.cell[i] = gy * grid_x + gx;
   }
+}
+
+// The lookups into a pad's marker textures: which texture, where, for which pixel, and what
+// the pixel's footprint needs.
+struct MarkerLookups {
+  const MipTexture* texture[kSpanPixels];
+  float cx[kSpanPixels], cy[kSpanPixels];
+  float lambda[kSpanPixels], ray_norm15[kSpanPixels], n_r[kSpanPixels];
+  int pixel[kSpanPixels];
+  int size = 0;
+};
+
+// The pixels of [begin, end) on the white pad that lie on a marker's texture square (the first
+// in list order), and where.
+void FindMarkers(const Pad& pad, const PlaneHits& hits, const PadTests& tests,
+                 const PixelSpan& span, int begin, int end, MarkerLookups& lookups) {
   for (int i = begin; i < end; ++i) {
-    if (in_pad[i] == 0) continue;
+    if (tests.in_pad[i] == 0) continue;
     const float s1 = hits.s1[i], s2 = hits.s2[i];
-    const bool covered = pad.cell_covered[cell[i]] != 0;
-    for (int c = pad.cell_start[cell[i]]; c < pad.cell_start[cell[i] + 1]; ++c) {
+    const int cell = tests.cell[i];
+    const bool covered = pad.cell_covered[cell] != 0;
+    for (int c = pad.cell_start[cell]; c < pad.cell_start[cell + 1]; ++c) {
       const PadMarker& m = pad.markers[pad.cell_markers[c]];
       const Eigen::Vector2f a = m.R_L_A.transpose() * (Eigen::Vector2f(s1, s2) - m.centre_L);
       if (!covered &&
@@ -310,6 +321,11 @@ void ShadePad(const Pad& pad, const PlaneInCamera& plane, const FrameShading& fr
       break;
     }
   }
+}
+
+// The markers' textures where the lookups fall, all at once: footprints vectorized, then
+// SampleClampedMany.
+void ShadeMarkers(const Pad& pad, const MarkerLookups& lookups, PixelSpan& span) {
   float lod[kSpanPixels], albedo[kSpanPixels];
   for (int k = 0; k < lookups.size; ++k) {
     lod[k] = Log2Footprint(lookups.lambda[k], lookups.ray_norm15[k], lookups.n_r[k],
@@ -319,40 +335,31 @@ void ShadePad(const Pad& pad, const PlaneInCamera& plane, const FrameShading& fr
   for (int k = 0; k < lookups.size; ++k) span.albedo[lookups.pixel[k]] = albedo[k];
 }
 
-// The ground on the span's pixels that met no plate (those from the first to the last of them).
-// Level 0 alone is read where the footprint allows (the ground's texels are finer than half a
-// pixel up to ~5 m): its taps, vectorized, then its reads for every pixel without a test
-// (wrapped, the taps stay inside the texture even where the ray missed the ground), then the
-// pixels that keep it. A footprint surely that fine needs no logarithm; the others get
-// Sample's test, and the few coarser ones Sample.
-void ShadeGround(const MipTexture& texture, const FrameShading& frame, PixelSpan& span) {
-  constexpr float kNoHit = std::numeric_limits<float>::max();
-  int begin = 0, end = span.size;
-  while (begin < end && span.depth[begin] != kNoHit) ++begin;
-  while (end > begin && span.depth[end - 1] != kNoHit) --end;
-  if (begin == end) return;
+// The pad's plate, quiet zone and markers on the span's pixels [begin, end), where nearer than
+// what they already see.
+void ShadePad(const Pad& pad, const PlaneInCamera& plane, const FrameShading& frame, int begin,
+              int end, PixelSpan& span) {
   PlaneHits hits;
-  IntersectPlane(frame.ground, span, begin, end, hits);
-  internal::BilinearTaps taps;
-  taps.Compute<true>(texture.views[0], hits.s1, hits.s2, frame.ground_inverse_texel, begin, end);
-  float level0[kSpanPixels];
-  const float* texels = texture.views[0].texels;
-  for (int i = begin; i < end; ++i) level0[i] = taps.Read(texels, i);
-  // Log2Footprint's x <= 1.9 (x^2 <= 3.6, rounding aside): FastLog2(x) <= 0.93, below the 1
-  // that the LOD bias takes to level 0.
-  constexpr float kSurelyLevel0 = 3.6f;
+  IntersectPlane(plane, span, begin, end, hits);
+  PadTests tests;
+  ShadePlate(pad, frame, hits, begin, end, span, tests);
+  MarkerLookups lookups;
+  FindMarkers(pad, hits, tests, span, begin, end, lookups);
+  ShadeMarkers(pad, lookups, span);
+}
+
+// Log2Footprint's x <= 1.9 (x^2 <= 3.6, rounding aside): FastLog2(x) <= 0.93, below the 1
+// that the LOD bias takes past level 0. Such footprints on the ground need no logarithm.
+constexpr float kSurelyLevel0 = 3.6f;
+constexpr float kNoHit = std::numeric_limits<float>::max();  // a PixelSpan's depth: no plate
+
+// The ground's pixels whose footprint may read past level 0: Sample's test, and Sample where
+// it does (level0: the level-0 reads of ShadeGround).
+void ShadeCoarserGround(const MipTexture& texture, const FrameShading& frame,
+                        const PlaneHits& hits, const float* level0, int begin, int end,
+                        PixelSpan& span) {
   const float inverse_f_texel = frame.ground_inverse_f_texel;
-  int unsure = 0;
-  for (int i = begin; i < end; ++i) {  // & rather than &&: no branches, so it vectorizes
-    const float n_r = hits.n_r[i], lambda = hits.lambda[i];
-    const int ground = (span.depth[i] == kNoHit) & (std::abs(n_r) > 1e-6f) & (lambda > 0.0f);
-    const float w = lambda * span.ray_norm15[i] * inverse_f_texel;
-    const int fine = w * w <= kSurelyLevel0 * std::abs(n_r);
-    const float seen = span.albedo[i], ground_albedo = level0[i];  // both read: no branch
-    span.albedo[i] = (ground & fine) != 0 ? ground_albedo : seen;
-    unsure += ground & (1 - fine);
-  }
-  for (int i = begin; unsure > 0 && i < end; ++i) {
+  for (int i = begin; i < end; ++i) {
     const float n_r = hits.n_r[i], lambda = hits.lambda[i];
     const float w = lambda * span.ray_norm15[i] * inverse_f_texel;
     if (span.depth[i] != kNoHit || !(std::abs(n_r) > 1e-6f) || !(lambda > 0.0f) ||
@@ -365,6 +372,37 @@ void ShadeGround(const MipTexture& texture, const FrameShading& frame, PixelSpan
                                   hits.s2[i] * frame.ground_inverse_texel, lod, true)
                          : level0[i];
   }
+}
+
+// The ground on the span's pixels that met no plate (those from the first to the last of them).
+// Level 0 alone is read where the footprint allows (the ground's texels are finer than half a
+// pixel up to ~5 m): its taps, vectorized, then its reads for every pixel without a test
+// (wrapped, the taps stay inside the texture even where the ray missed the ground), then the
+// pixels that keep it; ShadeCoarserGround the rest.
+void ShadeGround(const MipTexture& texture, const FrameShading& frame, PixelSpan& span) {
+  int begin = 0, end = span.size;
+  while (begin < end && span.depth[begin] != kNoHit) ++begin;
+  while (end > begin && span.depth[end - 1] != kNoHit) --end;
+  if (begin == end) return;
+  PlaneHits hits;
+  IntersectPlane(frame.ground, span, begin, end, hits);
+  internal::BilinearTaps taps;
+  taps.Compute<true>(texture.views[0], hits.s1, hits.s2, frame.ground_inverse_texel, begin, end);
+  float level0[kSpanPixels];
+  const float* texels = texture.views[0].texels;
+  for (int i = begin; i < end; ++i) level0[i] = taps.Read(texels, i);
+  const float inverse_f_texel = frame.ground_inverse_f_texel;
+  int unsure = 0;
+  for (int i = begin; i < end; ++i) {  // & rather than &&: no branches, so it vectorizes
+    const float n_r = hits.n_r[i], lambda = hits.lambda[i];
+    const int ground = (span.depth[i] == kNoHit) & (std::abs(n_r) > 1e-6f) & (lambda > 0.0f);
+    const float w = lambda * span.ray_norm15[i] * inverse_f_texel;
+    const int fine = w * w <= kSurelyLevel0 * std::abs(n_r);
+    const float seen = span.albedo[i], ground_albedo = level0[i];  // both read: no branch
+    span.albedo[i] = (ground & fine) != 0 ? ground_albedo : seen;
+    unsure += ground & (1 - fine);
+  }
+  if (unsure > 0) ShadeCoarserGround(texture, frame, hits, level0, begin, end, span);
 }
 
 // cv::saturate_cast<uchar>(x) in a form the compiler vectorizes: clamping to [0, 255] before
@@ -428,7 +466,7 @@ struct MarkerSceneRenderer::Scene {
       span.ray_y = ray_y.ptr<float>(v) + u0;
       span.ray_norm15 = ray_norm15.ptr<float>(v) + u0;
       span.size = std::min(kSpanPixels, width - u0);
-      std::fill_n(span.depth, span.size, std::numeric_limits<float>::max());
+      std::fill_n(span.depth, span.size, kNoHit);
       std::fill_n(span.albedo, span.size, kSkyAlbedo);
       for (std::size_t p = 0; p < pads.size(); ++p) {
         const auto [begin, end] =

@@ -46,21 +46,7 @@ struct MipTexture {
         level0.rows % level0_block != 0) {
       throw std::invalid_argument("MipTexture: level0_block must be a power of two dividing the size");
     }
-    if (block_shift > 0) {
-      cv::Mat blocks(level0.rows >> block_shift, level0.cols >> block_shift, CV_32F);
-      for (int y = 0; y < level0.rows; ++y) {
-        for (int x = 0; x < level0.cols; ++x) {
-          const float texel = level0.at<float>(y, x);
-          float& block = blocks.at<float>(y >> block_shift, x >> block_shift);
-          if (x % level0_block == 0 && y % level0_block == 0) {
-            block = texel;
-          } else if (texel != block) {
-            throw std::invalid_argument("MipTexture: level 0 is not made of level0_block blocks");
-          }
-        }
-      }
-      levels[0] = blocks;
-    }
+    if (block_shift > 0) levels[0] = OneValueABlock(level0, level0_block);
     views.clear();
     for (std::size_t l = 0; l < levels.size(); ++l) {
       const cv::Mat& m = levels[l];
@@ -71,6 +57,23 @@ struct MipTexture {
                        std::has_single_bit(stride) ? std::countr_zero(stride) : -1,
                        1.0f / static_cast<float>(1 << l)});
     }
+  }
+
+ private:
+  static cv::Mat OneValueABlock(const cv::Mat& level0, int block) {
+    cv::Mat blocks(level0.rows / block, level0.cols / block, CV_32F);
+    for (int y = 0; y < level0.rows; ++y) {
+      for (int x = 0; x < level0.cols; ++x) {
+        const float texel = level0.at<float>(y, x);
+        float& stored = blocks.at<float>(y / block, x / block);
+        if (x % block == 0 && y % block == 0) {
+          stored = texel;
+        } else if (texel != stored) {
+          throw std::invalid_argument("MipTexture: level 0 is not made of level0_block blocks");
+        }
+      }
+    }
+    return blocks;
   }
 };
 
