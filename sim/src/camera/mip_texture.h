@@ -202,12 +202,13 @@ inline void SampleClampedMany(const MipTexture* const* textures, const float* cx
   const MipTexture& shape = *textures[0];
   const int last = static_cast<int>(shape.views.size()) - 1;
   float level[BilinearTaps::kMax];
-  int lowest = last, highest = 0;
+  int lowest = last, highest = 0, blended = 0;
   for (int k = 0; k < n; ++k) {
     level[k] = std::clamp(log2_footprint[k] + kLodBias, 0.0f, static_cast<float>(last));
     const int l0 = static_cast<int>(level[k]);
     lowest = std::min(lowest, l0);
     highest = std::max(highest, l0);
+    blended += level[k] != static_cast<float>(l0);
   }
   if (lowest != highest) {
     for (int k = 0; k < n; ++k) out[k] = Sample(*textures[k], cx[k], cy[k], log2_footprint[k], false);
@@ -216,7 +217,9 @@ inline void SampleClampedMany(const MipTexture* const* textures, const float* cx
   const int l0 = lowest, l1 = std::min(l0 + 1, last);
   BilinearTaps taps0, taps1;
   taps0.Compute<false>(shape.views[l0], cx, cy, 1.0f, 0, n);
-  if (l1 != l0) taps1.Compute<false>(shape.views[l1], cx, cy, 1.0f, 0, n);
+  // The coarser level only where some lookup blends it in (not below the finest level's
+  // footprint, close to the markers).
+  if (l1 != l0 && blended > 0) taps1.Compute<false>(shape.views[l1], cx, cy, 1.0f, 0, n);
   for (int k = 0; k < n; ++k) {
     const float a = taps0.Read(textures[k]->views[l0].texels, k);
     const float weight = level[k] - static_cast<float>(l0);
