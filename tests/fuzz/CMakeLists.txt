@@ -8,24 +8,26 @@ set(fuzz_libs_fuzz_qp_json cbfnav_qp_json)
 set(fuzz_libs_fuzz_mavlink_decoder cbfnav::mavlink)
 
 # libFuzzer's coverage only in the readers (and what validates their results): instrumenting whole
-# libraries would slow every other test of the sanitizer build that shares these objects.
+# libraries would slow every other test of the sanitizer build that shares these objects. Their
+# extra option is not the libraries' precompiled header's, which clang then refuses: they parse
+# their headers themselves.
 if(CBFNAV_FUZZ)
   foreach(source plant/sim_config.cc mission/mission_config.cc
                  campaign/campaign_config.cc campaign/campaign_spec.cc
                  faults/fault_config.cc faults/fault_spec.cc)
     if(EXISTS ${PROJECT_SOURCE_DIR}/sim/src/${source})
       set_source_files_properties(${PROJECT_SOURCE_DIR}/sim/src/${source} TARGET_DIRECTORY cbfnav_sim
-                                  PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+                                  PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link SKIP_PRECOMPILE_HEADERS ON)
     endif()
   endforeach()
   set_source_files_properties(${PROJECT_SOURCE_DIR}/config/src/yaml_fields.cc
-    TARGET_DIRECTORY cbfnav_config PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+    TARGET_DIRECTORY cbfnav_config PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link SKIP_PRECOMPILE_HEADERS ON)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/apps/cbfnav_qp/qp_json.cc
-    TARGET_DIRECTORY cbfnav_qp_json PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+    TARGET_DIRECTORY cbfnav_qp_json PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link SKIP_PRECOMPILE_HEADERS ON)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/solvers/src/qp_feasibility.cc
-    TARGET_DIRECTORY cbfnav_solvers PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+    TARGET_DIRECTORY cbfnav_solvers PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link SKIP_PRECOMPILE_HEADERS ON)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/mavlink/src/codec.cc TARGET_DIRECTORY
-                              cbfnav_mavlink PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+                              cbfnav_mavlink PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link SKIP_PRECOMPILE_HEADERS ON)
 endif()
 
 foreach(name ${fuzz_targets})
