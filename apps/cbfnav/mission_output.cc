@@ -200,6 +200,8 @@ nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::Miss
       {"filter_events", filter_events},
       {"camera",
        {{"frames", r.camera_frames},
+        {"full_frames", r.camera_full_frames},
+        {"whole_renders", r.camera_whole_renders},
         {"render_time_s", r.render_time_s},
         {"estimate_time_s", r.estimate_time_s}}},
       {"wall_time_s", r.wall_time_s},

@@ -14,17 +14,6 @@ constexpr int kMaxSteps = static_cast<int>(2.0f * kMaxReach / kStep) + 1;
 
 }  // namespace
 
-float BilinearAt(const cv::Mat& grey, float x, float y) {
-  const int x0 = std::clamp(static_cast<int>(std::floor(x)), 0, grey.cols - 2);
-  const int y0 = std::clamp(static_cast<int>(std::floor(y)), 0, grey.rows - 2);
-  const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);
-  const uchar* r0 = grey.ptr<uchar>(y0);
-  const uchar* r1 = grey.ptr<uchar>(y0 + 1);
-  const float top = r0[x0] + fx * (r0[x0 + 1] - r0[x0]);
-  const float bottom = r1[x0] + fx * (r1[x0 + 1] - r1[x0]);
-  return top + fy * (bottom - top);
-}
-
 namespace {
 
 // A line through (x0, y0) with unit direction (vx, vy): the total least squares fit of points.

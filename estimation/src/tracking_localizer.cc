@@ -21,6 +21,9 @@ std::string TrackingOptions::Validate() const {
   if (search_untracked_every < 1 || search_untracked_every > full_frame_every) {
     return OutOfRange("search_untracked_every", search_untracked_every, "[1, full_frame_every]");
   }
+  if (blind_search_frames < 0 || blind_search_frames > 100000) {
+    return OutOfRange("blind_search_frames", blind_search_frames, "[0, 100000]");
+  }
   if (reacquire_frames < 0 || reacquire_frames > 100000) {
     return OutOfRange("reacquire_frames", reacquire_frames, "[0, 100000]");
   }
@@ -45,11 +48,21 @@ TrackingLocalizer::TrackingLocalizer(CameraModel camera, std::vector<MarkerLayou
     throw std::invalid_argument("TrackingOptions: " + why);
   }
   tracks_.resize(localizer_.layouts().size());
+  sought_.assign(tracks_.size(), true);
+}
+
+void TrackingLocalizer::SetSought(std::vector<bool> sought) {
+  if (sought.size() != tracks_.size()) {
+    throw std::invalid_argument("TrackingLocalizer::SetSought: " + std::to_string(sought.size()) +
+                                " flags for " + std::to_string(tracks_.size()) + " layouts");
+  }
+  sought_ = std::move(sought);
 }
 
 void TrackingLocalizer::Reset() {
   for (Track& t : tracks_) t = Track{};
-  frames_since_full_ = 0;
+  frames_since_full_ = kFullSearchDue;
+  frames_tracking_nothing_ = 0;
 }
 
 std::optional<SearchRegion> TrackingLocalizer::PredictRegion(const MarkerLayout& layout,
@@ -116,52 +129,75 @@ std::optional<SearchRegion> TrackingLocalizer::PredictRegion(const MarkerLayout&
   return region;
 }
 
+SearchPlan TrackingLocalizer::PlanSearch(const std::optional<BodyMotion>& motion) const {
+  const std::vector<MarkerLayout>& layouts = localizer_.layouts();
+  bool all_sought_active = true, sought_recently_lost = false, any_sought = false;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    any_sought |= sought_[i];
+    if (!sought_[i] || t.active) continue;
+    all_sought_active = false;
+    sought_recently_lost |= t.frames_since_valid <= tracking_.reacquire_frames;
+  }
+  const bool blind = any_sought && frames_tracking_nothing_ > 0 &&
+                     frames_tracking_nothing_ <= tracking_.blind_search_frames;
+  const int every =
+      all_sought_active ? tracking_.full_frame_every : tracking_.search_untracked_every;
+  SearchPlan plan;
+  plan.full = sought_recently_lost || blind || frames_since_full_ + 1 >= every;
+  if (plan.full) return plan;
+  // The layout now, from its pose at the previous frame and the body's motion since:
+  // T_Copt_F = T_Copt_D T_D_Dprev T_Dprev_Copt T_Coptprev_F.
+  Eigen::Isometry3d T_Dprev_D = Eigen::Isometry3d::Identity();
+  if (motion) {
+    T_Dprev_D.linear() = motion->q_Dprev_D.normalized().toRotationMatrix();
+    T_Dprev_D.translation() = motion->p_Dprev_D;
+  }
+  const Eigen::Isometry3d T_D_Copt = localizer_.camera().mount().T_D_Copt();
+  const Eigen::Isometry3d T_Copt_Coptprev = T_D_Copt.inverse() * T_Dprev_D.inverse() * T_D_Copt;
+  const double pad = motion ? tracking_.pad_fraction : tracking_.pad_fraction_without_motion;
+  plan.regions.resize(layouts.size());
+  for (std::size_t i = 0; i < layouts.size(); ++i) {
+    if (!tracks_[i].active) continue;
+    plan.regions[i] = PredictRegion(layouts[i], T_Copt_Coptprev * tracks_[i].T_Copt_F, pad);
+    if (!plan.regions[i]) {  // predicted out of view: lost
+      plan.full = true;
+      plan.regions.clear();
+      return plan;
+    }
+  }
+  return plan;
+}
+
 LocalizationFrame TrackingLocalizer::Localize(const cv::Mat& image, double stamp_s,
                                               const std::optional<BodyMotion>& motion) {
+  return Localize(image, stamp_s, PlanSearch(motion));
+}
+
+LocalizationFrame TrackingLocalizer::Localize(const cv::Mat& image, double stamp_s,
+                                              const SearchPlan& plan, const WholeImage& whole) {
   const std::vector<MarkerLayout>& layouts = localizer_.layouts();
-  const bool any_active =
-      std::any_of(tracks_.begin(), tracks_.end(), [](const Track& t) { return t.active; });
-  const bool all_active =
-      std::all_of(tracks_.begin(), tracks_.end(), [](const Track& t) { return t.active; });
-  const bool recently_lost = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
-    return !t.active && t.frames_since_valid <= tracking_.reacquire_frames;
-  });
-  const int every = all_active ? tracking_.full_frame_every : tracking_.search_untracked_every;
-  bool full = !any_active || recently_lost || frames_since_full_ + 1 >= every;
+  bool full = plan.full;
   LocalizationFrame frame;
   double tracked_detect_us = 0.0;
   if (!full) {
-    // The layout now, from its pose at the previous frame and the body's motion since:
-    // T_Copt_F = T_Copt_D T_D_Dprev T_Dprev_Copt T_Coptprev_F.
-    Eigen::Isometry3d T_Dprev_D = Eigen::Isometry3d::Identity();
-    if (motion) {
-      T_Dprev_D.linear() = motion->q_Dprev_D.normalized().toRotationMatrix();
-      T_Dprev_D.translation() = motion->p_Dprev_D;
-    }
-    const Eigen::Isometry3d T_D_Copt = localizer_.camera().mount().T_D_Copt();
-    const Eigen::Isometry3d T_Copt_Coptprev = T_D_Copt.inverse() * T_Dprev_D.inverse() * T_D_Copt;
-    const double pad = motion ? tracking_.pad_fraction : tracking_.pad_fraction_without_motion;
-    std::vector<std::optional<SearchRegion>> regions(layouts.size());
+    frame = localizer_.LocalizeInRegions(image, stamp_s, plan.regions);
+    tracked_detect_us = frame.detect_us;
     for (std::size_t i = 0; i < layouts.size(); ++i) {
-      if (!tracks_[i].active) continue;
-      regions[i] = PredictRegion(layouts[i], T_Copt_Coptprev * tracks_[i].T_Copt_F, pad);
-      full = full || !regions[i];  // predicted out of view: lost
-    }
-    if (!full) {
-      frame = localizer_.LocalizeInRegions(image, stamp_s, regions);
-      tracked_detect_us = frame.detect_us;
-      for (std::size_t i = 0; i < layouts.size(); ++i) {
-        full = full || (tracks_[i].active && !frame.layouts[i].valid());  // lost: search all
-      }
+      full = full || (tracks_[i].active && !frame.layouts[i].valid());  // lost: search all
     }
   }
   if (full) {
-    frame = localizer_.Localize(image, stamp_s);
+    frame = plan.full || !whole ? localizer_.Localize(image, stamp_s)
+                                : localizer_.Localize(whole(), stamp_s);
     frame.detect_us += tracked_detect_us;  // the failed tracked search cost time too
     frames_since_full_ = 0;
   } else {
     ++frames_since_full_;
   }
+  const bool any_valid = std::any_of(frame.layouts.begin(), frame.layouts.end(),
+                                     [](const LayoutPoseEstimate& e) { return e.valid(); });
+  frames_tracking_nothing_ = any_valid ? 0 : std::min(frames_tracking_nothing_ + 1, 1 << 20);
   for (std::size_t i = 0; i < layouts.size(); ++i) {
     const LayoutPoseEstimate& e = frame.layouts[i];
     tracks_[i].active = e.valid();

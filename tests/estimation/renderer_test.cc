@@ -156,6 +156,43 @@ TEST(MarkerSceneRenderer, MotionBlurApproximatesTheIntegratedExposure) {
   EXPECT_LT(smeared_error, 0.25 * sharp_error);
 }
 
+// Regions are rendered as the whole image has them, bit for bit, noise, optics blur and motion
+// blur included, and the random stream goes on as after a whole frame: frame 0 in regions on one
+// renderer and whole on its twin, then frame 1 whole on both.
+TEST(MarkerSceneRenderer, RegionsHoldTheWholeImagesPixelsBitForBit) {
+  MarkerSceneRenderer whole = PaperScene(2.0), regions = PaperScene(2.0);
+  const Eigen::Isometry3d T_W_D = BodyPoseWithCameraAt({0.05, -0.02, -0.9}, Deg(7.0));
+  RenderEffects blur;  // a short streak: 3 mm sideways in half the exposure at 0.9 m, ~5 px
+  blur.T_W_D_exposure_start = BodyPoseWithCameraAt({0.05, -0.023, -0.9}, Deg(7.0));
+  for (const RenderEffects& effects : {RenderEffects{}, blur}) {
+    // Two that overlap, one across the image's border, one wholly outside.
+    const std::vector<cv::Rect> rects = {
+        {100, 80, 120, 90}, {180, 120, 100, 100}, {560, 350, 200, 100}, {700, 10, 20, 20}};
+    const cv::Mat a = whole.Render(T_W_D, effects);
+    const cv::Mat b = regions.RenderRegions(T_W_D, effects, rects);
+    cv::Mat inside = cv::Mat::zeros(a.size(), CV_8U);
+    for (const cv::Rect& r : rects) inside(r & cv::Rect(0, 0, a.cols, a.rows)).setTo(255);
+    cv::Mat differ;
+    cv::compare(a, b, differ, cv::CMP_NE);
+    EXPECT_EQ(cv::countNonZero(differ & inside), 0) << "a region's pixel differs";
+    EXPECT_EQ(cv::countNonZero(b & ~inside), 0) << "a pixel outside the regions was rendered";
+    EXPECT_GT(cv::countNonZero(b & inside), 0.9 * cv::countNonZero(inside));
+    // The same frame whole, and then the next frame, are the twin's.
+    EXPECT_EQ(cv::norm(regions.RenderLastFrameWhole(), a, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(regions.Render(T_W_D, effects), whole.Render(T_W_D, effects), cv::NORM_INF),
+              0.0);
+  }
+  EXPECT_EQ(cv::countNonZero(regions.RenderRegions(T_W_D, {}, {})), 0) << "no region, no pixel";
+  whole.Render(T_W_D);  // the twin's stream kept in step
+  // A long streak (3 cm, ~50 px): filtered whole, as documented.
+  RenderEffects long_blur;
+  long_blur.T_W_D_exposure_start = BodyPoseWithCameraAt({0.05, -0.05, -0.9}, Deg(7.0));
+  const std::vector<cv::Rect> one = {{100, 80, 120, 90}};
+  EXPECT_EQ(cv::norm(regions.RenderRegions(T_W_D, long_blur, one), whole.Render(T_W_D, long_blur),
+                     cv::NORM_INF),
+            0.0);
+}
+
 TEST(MarkerSceneRenderer, RefusesALayoutThatIsNotFlat) {
   estimation::MarkerLayout bent = estimation::testing::BaseLayout();
   bent.markers[2].T_L_A.translation().z() = 0.05;

@@ -107,6 +107,26 @@ TEST(CameraSensingFlight, Setting1LandsOnTheMarkersAlone) {
   EXPECT_GT(r.camera_frames, 300);
 }
 
+// Rendering only the regions the tracked search reads is a saving, not a change: the flight is
+// the same bit for bit with every frame rendered whole (first 26 s: take-off to landing).
+TEST(CameraSensingFlight, RenderingOnlyTheSearchedRegionsFliesTheSameFlight) {
+  MissionScenario s = Setting("setting1", Sensing::kCamera, "analytic");
+  s.max_time_s = 26.0;
+  ASSERT_TRUE(s.camera.render_searched_only) << "the default";
+  const MissionResult regions = MissionSimulation(s).Run();
+  s.camera.render_searched_only = false;
+  const MissionResult whole = MissionSimulation(s).Run();
+  ASSERT_EQ(regions.rows.size(), whole.rows.size());
+  for (std::size_t i = 0; i < whole.rows.size(); ++i) {
+    ASSERT_EQ(regions.rows[i].p_W_D_true, whole.rows[i].p_W_D_true) << "row " << i;
+    ASSERT_EQ(regions.rows[i].v_W_true, whole.rows[i].v_W_true) << "row " << i;
+  }
+  EXPECT_EQ(regions.camera_full_frames, whole.camera_full_frames);
+  EXPECT_EQ(whole.camera_whole_renders, whole.camera_frames);
+  EXPECT_LT(regions.camera_whole_renders, 0.6 * regions.camera_frames);
+  EXPECT_GT(regions.phase_time_s.count("landing"), 0u) << "the flight reached the landing";
+}
+
 TEST(PassthroughFlight, WithoutTheBarriersTheBaseLeavesTheView) {
   // GIVEN setting 1 with the target 1.8 m out (still within the proximity assumption: both robots
   // are in view from about 1.8 m up), so that the ascent is long, in calm air

@@ -78,8 +78,8 @@ struct Pad {
           }
         }
         const bool any = static_cast<int>(cell_markers.size()) > cell_start.back();
-        cell_covered.push_back(any && Covers(markers[cell_markers[cell_start.back()]], lo, hi,
-                                             kMargin));
+        cell_covered.push_back(any &&
+                               Covers(markers[cell_markers[cell_start.back()]], lo, hi, kMargin));
         cell_start.push_back(static_cast<int>(cell_markers.size()));
       }
     }
@@ -88,8 +88,8 @@ struct Pad {
   // Whether the marker's square, less the margin, holds the box lo..hi (its four corners).
   static bool Covers(const PadMarker& m, const Eigen::Vector2f& lo, const Eigen::Vector2f& hi,
                      float margin) {
-    for (const Eigen::Vector2f& corner : {lo, Eigen::Vector2f(hi.x(), lo.y()), hi,
-                                          Eigen::Vector2f(lo.x(), hi.y())}) {
+    for (const Eigen::Vector2f& corner :
+         {lo, Eigen::Vector2f(hi.x(), lo.y()), hi, Eigen::Vector2f(lo.x(), hi.y())}) {
       const Eigen::Vector2f a = m.R_L_A.transpose() * (corner - m.centre_L);
       if (a.cwiseAbs().maxCoeff() > m.half_texture_m - margin) return false;
     }
@@ -178,6 +178,11 @@ struct FrameShading {
   float ground_inverse_texel = 0.0f, ground_inverse_f_texel = 0.0f;
 };
 
+// Pixels [u_begin, u_end) of row v.
+struct RowSegment {
+  int v, u_begin, u_end;
+};
+
 // A run of pixels of one row: their rays and, per pixel, the nearest plate hit so far and the
 // albedo seen.
 struct PixelSpan {
@@ -222,8 +227,8 @@ std::pair<int, int> PlateColumns(std::pair<float, float> plate_x, const PixelSpa
 
 // A plane's intersections with the rays r = [x, y, 1] of a span's pixels [begin, end).
 struct PlaneHits {
-  float n_r[kSpanPixels];     // n . r: the ray meets the plane where |n_r| > 1e-6
-  float lambda[kSpanPixels];  // where along r; in front of the camera where > 0
+  float n_r[kSpanPixels];                  // n . r: the ray meets the plane where |n_r| > 1e-6
+  float lambda[kSpanPixels];               // where along r; in front of the camera where > 0
   float s1[kSpanPixels], s2[kSpanPixels];  // the hit in the plane's coordinates, m
 };
 
@@ -267,10 +272,9 @@ void ShadePlate(const Pad& pad, const FrameShading& frame, const PlaneHits& hits
   const int grid_x = pad.grid_x, grid_y = pad.grid_y;
   for (int i = begin; i < end; ++i) {
     const float lambda = hits.lambda[i], s1 = hits.s1[i], s2 = hits.s2[i];
-    const int nearer = (std::abs(hits.n_r[i]) >= 1e-6f) & (lambda > 0.0f) &
-                       !(lambda >= span.depth[i]);
-    const int on_plate =
-        !(s1 < plate_x0) & !(s1 > plate_x1) & !(s2 < plate_y0) & !(s2 > plate_y1);
+    const int nearer =
+        (std::abs(hits.n_r[i]) >= 1e-6f) & (lambda > 0.0f) & !(lambda >= span.depth[i]);
+    const int on_plate = !(s1 < plate_x0) & !(s1 > plate_x1) & !(s2 < plate_y0) & !(s2 > plate_y1);
     const int on_pad = !(s1 < pad_x0) & !(s1 > pad_x1) & !(s2 < pad_y0) & !(s2 > pad_y1);
     const int hit = nearer & on_plate;
     const float albedo = on_pad != 0 ? white : plate_albedo;
@@ -305,8 +309,7 @@ void FindMarkers(const Pad& pad, const PlaneHits& hits, const PadTests& tests,
     for (int c = pad.cell_start[cell]; c < pad.cell_start[cell + 1]; ++c) {
       const PadMarker& m = pad.markers[pad.cell_markers[c]];
       const Eigen::Vector2f a = m.R_L_A.transpose() * (Eigen::Vector2f(s1, s2) - m.centre_L);
-      if (!covered &&
-          (std::abs(a.x()) > m.half_texture_m || std::abs(a.y()) > m.half_texture_m)) {
+      if (!covered && (std::abs(a.x()) > m.half_texture_m || std::abs(a.y()) > m.half_texture_m)) {
         continue;
       }
       // Marker frame A: x right, y toward the printed bottom = texture column, row.
@@ -355,9 +358,8 @@ constexpr float kNoHit = std::numeric_limits<float>::max();  // a PixelSpan's de
 
 // The ground's pixels whose footprint may read past level 0: Sample's test, and Sample where
 // it does (level0: the level-0 reads of ShadeGround).
-void ShadeCoarserGround(const MipTexture& texture, const FrameShading& frame,
-                        const PlaneHits& hits, const float* level0, int begin, int end,
-                        PixelSpan& span) {
+void ShadeCoarserGround(const MipTexture& texture, const FrameShading& frame, const PlaneHits& hits,
+                        const float* level0, int begin, int end, PixelSpan& span) {
   const float inverse_f_texel = frame.ground_inverse_f_texel;
   for (int i = begin; i < end; ++i) {
     const float n_r = hits.n_r[i], lambda = hits.lambda[i];
@@ -454,28 +456,70 @@ struct MarkerSceneRenderer::Scene {
   // Per frame, kept to reuse their memory.
   std::vector<PlaneInCamera> pad_planes;
   std::vector<std::pair<float, float>> plate_x;  // PlateXOnRow of pad p, row v at p * rows + v
-  cv::Mat radiance;                             // CV_32F
+  cv::Mat radiance, blurred;                     // CV_32F
+  std::vector<cv::Rect> asked;                   // the regions rendered, clipped
+  std::vector<RowSegment> segments;              // the pixels shaded
+  // The last frame asked for, so that it can be rendered whole afterwards.
+  Eigen::Isometry3d last_T_W_D = Eigen::Isometry3d::Identity();
+  RenderEffects last_effects;
+  std::vector<int> row_noise_offset;  // into noise_table, per row of the last frame
 
-  // Row v's albedos times the gain. Per span of pixels: each pad on the pixels its plate may
-  // cover (pads in list order, the nearest hit kept), then the ground on the rest.
-  void ShadeRow(int v, const FrameShading& frame, float* out) const {
-    const int width = ray_x.cols;
-    for (int u0 = 0; u0 < width; u0 += kSpanPixels) {
+  // Row v's albedos times the gain on its pixels [u_begin, u_end). Per span of pixels: each pad
+  // on the pixels its plate may cover (pads in list order, the nearest hit kept), then the
+  // ground on the rest. A pixel's value does not depend on the span it is shaded in.
+  void ShadeRow(int v, int u_begin, int u_end, const FrameShading& frame, float* out) const {
+    for (int u0 = u_begin; u0 < u_end; u0 += kSpanPixels) {
       PixelSpan span;  // its arrays filled below, not zeroed first
       span.ray_x = ray_x.ptr<float>(v) + u0;
       span.ray_y = ray_y.ptr<float>(v) + u0;
       span.ray_norm15 = ray_norm15.ptr<float>(v) + u0;
-      span.size = std::min(kSpanPixels, width - u0);
+      span.size = std::min(kSpanPixels, u_end - u0);
       std::fill_n(span.depth, span.size, kNoHit);
       std::fill_n(span.albedo, span.size, kSkyAlbedo);
       for (std::size_t p = 0; p < pads.size(); ++p) {
-        const auto [begin, end] =
-            PlateColumns(plate_x[p * ray_x.rows + v], span, ray_x_increasing);
+        const auto [begin, end] = PlateColumns(plate_x[p * ray_x.rows + v], span, ray_x_increasing);
         ShadePad(pads[p], pad_planes[p], frame, begin, end, span);
       }
       ShadeGround(ground, frame, span);
       for (int i = 0; i < span.size; ++i) out[u0 + i] = span.albedo[i] * frame.gain;
     }
+  }
+
+  // The motion blur's kernel: the streak of the surface point on the principal ray (a robot's
+  // top or the ground) between exposure start and mid-exposure, doubled for the whole exposure
+  // and centred on the mid pose. One streak for the whole image: exact for pure translation
+  // over a flat scene. Empty when there is none to draw.
+  cv::Mat MotionBlurKernel(const estimation::CameraModel& camera, const Eigen::Isometry3d& T_W_D,
+                           const Eigen::Isometry3d& T_W_D_start,
+                           const PlaneInCamera& ground) const {
+    const CameraIntrinsics& k = camera.intrinsics();
+    const Eigen::Isometry3d T_W_Copt = T_W_D * camera.mount().T_D_Copt();
+    const Eigen::Isometry3d T_Copt0_W = (T_W_D_start * camera.mount().T_D_Copt()).inverse();
+    float depth = std::abs(ground.n.z()) > 1e-6f ? ground.n_o / ground.n.z() : -1.0f;
+    for (std::size_t p = 0; p < pads.size(); ++p) {
+      const PlaneInCamera& plane = pad_planes[p];
+      if (std::abs(plane.n.z()) < 1e-6f) continue;
+      const float lambda = plane.n_o / plane.n.z();
+      const float s1 = lambda * plane.e1.z() - plane.e1_o, s2 = lambda * plane.e2.z() - plane.e2_o;
+      const Pad& pad = pads[p];
+      if (lambda > 0.0f && (depth <= 0.0f || lambda < depth) && s1 >= pad.plate_min[0] &&
+          s1 <= pad.plate_max[0] && s2 >= pad.plate_min[1] && s2 <= pad.plate_max[1]) {
+        depth = lambda;
+      }
+    }
+    if (depth <= 0.0f) return {};
+    const Eigen::Vector3d hit_W = T_W_Copt * Eigen::Vector3d(0, 0, depth);
+    const Eigen::Vector3d p0 = T_Copt0_W * hit_W;
+    if (p0.z() <= 0.01) return {};
+    const Eigen::Vector2d streak =
+        2.0 * (Eigen::Vector2d(k.fx_px * p0.x() / p0.z(), k.fy_px * p0.y() / p0.z()));
+    const int half = static_cast<int>(std::ceil(0.5 * streak.norm()));
+    if (half < 1) return {};
+    cv::Mat kernel = cv::Mat::zeros(2 * half + 1, 2 * half + 1, CV_32F);
+    const cv::Point2d c(half, half), d(0.5 * streak.x(), 0.5 * streak.y());
+    cv::line(kernel, c - d, c + d, cv::Scalar(1.0), 1, cv::LINE_AA);
+    kernel /= cv::sum(kernel)[0];
+    return kernel;
   }
 };
 
@@ -597,8 +641,47 @@ MarkerSceneRenderer::MarkerSceneRenderer(const estimation::CameraModel& camera,
 }
 
 cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const RenderEffects& effects) {
+  StartFrame(T_W_D, effects);
+  return RenderPixels({}, /*whole=*/true);
+}
+
+cv::Mat MarkerSceneRenderer::RenderRegions(const Eigen::Isometry3d& T_W_D,
+                                           const RenderEffects& effects,
+                                           std::span<const cv::Rect> regions) {
+  StartFrame(T_W_D, effects);
+  return RenderPixels(regions, /*whole=*/false);
+}
+
+cv::Mat MarkerSceneRenderer::RenderLastFrameWhole() { return RenderPixels({}, /*whole=*/true); }
+
+void MarkerSceneRenderer::StartFrame(const Eigen::Isometry3d& T_W_D, const RenderEffects& effects) {
+  Scene& scene = *scene_;
+  scene.last_T_W_D = T_W_D;
+  scene.last_effects = effects;
+  // Every row's read-noise offset is drawn, rendered or not, so that a region's noise is the
+  // whole image's there and the random stream does not depend on the regions.
+  const int height = camera_.intrinsics().height_px;
+  const int table_rows = static_cast<int>(scene.noise_table.size()) - camera_.intrinsics().width_px;
+  scene.row_noise_offset.assign(height, 0);
+  if (options_.noise_sigma_dn > 0.0) {
+    for (int& offset : scene.row_noise_offset) offset = scene.rng.uniform(0, table_rows);
+  }
+}
+
+namespace {
+
+// The rectangle grown by `by` pixels on every side, within `bounds`.
+cv::Rect Grown(const cv::Rect& r, int by, const cv::Rect& bounds) {
+  return cv::Rect(r.x - by, r.y - by, r.width + 2 * by, r.height + 2 * by) & bounds;
+}
+
+}  // namespace
+
+cv::Mat MarkerSceneRenderer::RenderPixels(std::span<const cv::Rect> regions, bool whole_asked) {
   const CameraIntrinsics& k = camera_.intrinsics();
   Scene& scene = *scene_;
+  const Eigen::Isometry3d& T_W_D = scene.last_T_W_D;
+  const RenderEffects& effects = scene.last_effects;
   const Eigen::Isometry3d T_Copt_W = (T_W_D * camera_.mount().T_D_Copt()).inverse();
   std::vector<PlaneInCamera>& pad_planes = scene.pad_planes;
   pad_planes.clear();
@@ -616,7 +699,6 @@ cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const Render
 
   FrameShading frame;
   frame.ground = ToCamera(T_Copt_W * T_W_G);
-  const PlaneInCamera& ground = frame.ground;
   const float f = static_cast<float>(0.5 * (k.fx_px + k.fy_px));
   frame.white = static_cast<float>(options_.white_albedo);
   frame.plate = static_cast<float>(options_.plate_albedo);
@@ -624,74 +706,95 @@ cv::Mat MarkerSceneRenderer::Render(const Eigen::Isometry3d& T_W_D, const Render
   frame.ground_inverse_texel = static_cast<float>(1.0 / scene.ground.texel_m);
   frame.ground_inverse_f_texel = frame.ground_inverse_texel / f;
   scene.radiance.create(k.height_px, k.width_px, CV_32F);
-  cv::Mat& radiance = scene.radiance;
+  scene.blurred.create(k.height_px, k.width_px, CV_32F);
 
-  auto shade_rows = [&](const cv::Range& rows) {
-    for (int v = rows.start; v < rows.end; ++v) scene.ShadeRow(v, frame, radiance.ptr<float>(v));
-  };
-  if (options_.parallel) {
-    cv::parallel_for_(cv::Range(0, k.height_px), shade_rows);
+  // Beyond 3 sigma the kernel's weights are below 1 %: at the default 0.5 px a 3-tap kernel
+  // instead of OpenCV's 5-tap default for float images.
+  const int optics_half =
+      options_.optics_blur_px > 0.0
+          ? std::max(1, static_cast<int>(std::ceil(3.0 * options_.optics_blur_px)))
+          : 0;
+  const cv::Mat streak =
+      effects.T_W_D_exposure_start
+          ? scene.MotionBlurKernel(camera_, T_W_D, *effects.T_W_D_exposure_start, frame.ground)
+          : cv::Mat();
+  const int streak_half = streak.empty() ? 0 : streak.rows / 2;
+
+  // The rectangles asked for; the whole image also when the streak's kernel is large enough
+  // that OpenCV might filter it by DFT (not pixel by pixel, so not exact in a region).
+  const cv::Rect image_rect(0, 0, k.width_px, k.height_px);
+  constexpr int kLargestRegionStreakHalf = 3;
+  const bool whole = whole_asked || streak_half > kLargestRegionStreakHalf;
+  std::vector<cv::Rect>& asked = scene.asked;
+  asked.clear();
+  if (whole) {
+    asked.push_back(image_rect);
   } else {
-    shade_rows(cv::Range(0, k.height_px));
+    for (const cv::Rect& r : regions) {
+      if (const cv::Rect clipped = r & image_rect; !clipped.empty()) asked.push_back(clipped);
+    }
   }
 
-  if (options_.optics_blur_px > 0.0) {
-    // Beyond 3 sigma the kernel's weights are below 1 %: at the default 0.5 px a 3-tap kernel
-    // instead of OpenCV's 5-tap default for float images.
-    const int half = std::max(1, static_cast<int>(std::ceil(3.0 * options_.optics_blur_px)));
-    cv::GaussianBlur(radiance, radiance, cv::Size(2 * half + 1, 2 * half + 1),
-                     options_.optics_blur_px, 0.0, cv::BORDER_REPLICATE);
-  }
-  if (effects.T_W_D_exposure_start) {
-    // Streak of the surface point on the principal ray (a robot's top or the ground) between
-    // exposure start and mid-exposure, doubled for the whole exposure and centred on the mid
-    // pose. One streak for the whole image: exact for pure translation over a flat scene.
-    const Eigen::Isometry3d T_W_Copt = T_W_D * camera_.mount().T_D_Copt();
-    const Eigen::Isometry3d T_Copt0_W =
-        (*effects.T_W_D_exposure_start * camera_.mount().T_D_Copt()).inverse();
-    float depth = std::abs(ground.n.z()) > 1e-6f ? ground.n_o / ground.n.z() : -1.0f;
-    for (std::size_t p = 0; p < scene.pads.size(); ++p) {
-      const PlaneInCamera& plane = pad_planes[p];
-      if (std::abs(plane.n.z()) < 1e-6f) continue;
-      const float lambda = plane.n_o / plane.n.z();
-      const float s1 = lambda * plane.e1.z() - plane.e1_o, s2 = lambda * plane.e2.z() - plane.e2_o;
-      const Pad& pad = scene.pads[p];
-      if (lambda > 0.0f && (depth <= 0.0f || lambda < depth) && s1 >= pad.plate_min[0] &&
-          s1 <= pad.plate_max[0] && s2 >= pad.plate_min[1] && s2 <= pad.plate_max[1]) {
-        depth = lambda;
-      }
-    }
-    if (depth > 0.0f) {
-      const Eigen::Vector3d hit_W = T_W_Copt * Eigen::Vector3d(0, 0, depth);
-      const Eigen::Vector3d p0 = T_Copt0_W * hit_W;
-      if (p0.z() > 0.01) {
-        const Eigen::Vector2d streak =
-            2.0 * (Eigen::Vector2d(k.fx_px * p0.x() / p0.z(), k.fy_px * p0.y() / p0.z()));
-        const int half = static_cast<int>(std::ceil(0.5 * streak.norm()));
-        if (half >= 1) {
-          cv::Mat kernel = cv::Mat::zeros(2 * half + 1, 2 * half + 1, CV_32F);
-          const cv::Point2d c(half, half), d(0.5 * streak.x(), 0.5 * streak.y());
-          cv::line(kernel, c - d, c + d, cv::Scalar(1.0), 1, cv::LINE_AA);
-          kernel /= cv::sum(kernel)[0];
-          cv::filter2D(radiance, radiance, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-        }
-      }
+  // Shaded: each rectangle grown by what its filters read around it.
+  std::vector<RowSegment>& segments = scene.segments;
+  segments.clear();
+  for (const cv::Rect& r : asked) {
+    const cv::Rect shaded = Grown(r, optics_half + streak_half, image_rect);
+    for (int v = shaded.y; v < shaded.y + shaded.height; ++v) {
+      segments.push_back({v, shaded.x, shaded.x + shaded.width});
     }
   }
-  // Read noise (rows of the drawn-once table from random offsets), rounding and saturation to
-  // 8 bits in one pass.
-  cv::Mat image(radiance.size(), CV_8U);
+  auto shade_segments = [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      const RowSegment& s = segments[i];
+      scene.ShadeRow(s.v, s.u_begin, s.u_end, frame, scene.radiance.ptr<float>(s.v));
+    }
+  };
+  const cv::Range all_segments(0, static_cast<int>(segments.size()));
+  if (options_.parallel) {
+    cv::parallel_for_(all_segments, shade_segments);
+  } else {
+    shade_segments(all_segments);
+  }
+
+  // The filters, each on a region of the whole buffer (OpenCV reads the pixels around it, and
+  // replicates only at the image's own border), all of one before the next: regions overlap.
+  cv::Mat* out = &scene.radiance;
+  if (optics_half > 0) {
+    for (const cv::Rect& r : asked) {
+      const cv::Rect g = Grown(r, streak_half, image_rect);
+      cv::Mat dst = scene.blurred(g);
+      cv::GaussianBlur(scene.radiance(g), dst, cv::Size(2 * optics_half + 1, 2 * optics_half + 1),
+                       options_.optics_blur_px, 0.0, cv::BORDER_REPLICATE);
+    }
+    out = &scene.blurred;
+  }
+  if (!streak.empty()) {
+    cv::Mat& from = *out;
+    cv::Mat& to = out == &scene.blurred ? scene.radiance : scene.blurred;
+    for (const cv::Rect& r : asked) {
+      cv::Mat dst = to(r);
+      cv::filter2D(from(r), dst, -1, streak, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    }
+    out = &to;
+  }
+
+  // Read noise (rows of the drawn-once table from the frame's offsets), rounding and saturation
+  // to 8 bits in one pass.
+  cv::Mat image =
+      whole ? cv::Mat(image_rect.size(), CV_8U) : cv::Mat::zeros(image_rect.size(), CV_8U);
   const float sigma = static_cast<float>(options_.noise_sigma_dn);
-  const int width = radiance.cols;  // a local: the byte stores could alias the Mat's fields
-  const int table_rows = static_cast<int>(scene_->noise_table.size()) - width;
-  for (int v = 0; v < radiance.rows; ++v) {
-    const float* in = radiance.ptr<float>(v);
-    uchar* px = image.ptr<uchar>(v);
-    if (sigma > 0.0f) {
-      const float* noise = scene_->noise_table.data() + scene_->rng.uniform(0, table_rows);
-      for (int u = 0; u < width; ++u) px[u] = ToByte(in[u] + sigma * noise[u]);
-    } else {
-      for (int u = 0; u < width; ++u) px[u] = ToByte(in[u]);
+  for (const cv::Rect& r : asked) {
+    const int u_begin = r.x, u_end = r.x + r.width;  // locals: the byte stores could alias
+    for (int v = r.y; v < r.y + r.height; ++v) {
+      const float* in = out->ptr<float>(v);
+      uchar* px = image.ptr<uchar>(v);
+      if (sigma > 0.0f) {
+        const float* noise = scene.noise_table.data() + scene.row_noise_offset[v];
+        for (int u = u_begin; u < u_end; ++u) px[u] = ToByte(in[u] + sigma * noise[u]);
+      } else {
+        for (int u = u_begin; u < u_end; ++u) px[u] = ToByte(in[u]);
+      }
     }
   }
   return image;

@@ -75,9 +75,13 @@ void CameraPoseSource::Reset() {
   head_ = count_ = 0;
   last_T_W_D_.reset();
   render_time_s_ = estimate_time_s_ = 0.0;
-  frames_ = full_frames_ = 0;
+  frames_ = full_frames_ = whole_renders_ = 0;
   localizer_->Reset();
   q_W_D_last_frame_.reset();
+}
+
+void CameraPoseSource::Seek(SoughtFrames frames) {
+  localizer_->SetSought({frames.base, frames.target});  // the layouts' order: base, target
 }
 
 std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,
@@ -96,9 +100,6 @@ std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,
             T_W_D.translation() + back * (last_T_W_D_->translation() - T_W_D.translation());
         effects.T_W_D_exposure_start = start;
       }
-      auto t0 = std::chrono::steady_clock::now();
-      const cv::Mat image = renderer_->Render(T_W_D, effects);
-      render_time_s_ += SecondsSince(t0);
       // The body's rotation since the last frame, as the gyroscope integrates it: over one
       // frame (33 ms) the BMI088's noise and turn-on bias move it by under 0.02 degrees, far
       // inside the search regions' margin, so the true rotation stands for it. The translation
@@ -112,9 +113,39 @@ std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,
         motion = m;
       }
       q_W_D_last_frame_ = q_W_D;
+      const estimation::SearchPlan plan = localizer_->PlanSearch(motion);
+      render_regions_.clear();
+      const bool render_regions = params_.render_searched_only && !observer_ && !plan.full;
+      if (render_regions) {
+        constexpr int margin = estimation::TrackingLocalizer::kRegionReadMarginPx;
+        for (const std::optional<estimation::SearchRegion>& r : plan.regions) {
+          if (r) {
+            render_regions_.emplace_back(r->x_px - margin, r->y_px - margin,
+                                         r->width_px + 2 * margin, r->height_px + 2 * margin);
+          }
+        }
+      }
+      auto t0 = std::chrono::steady_clock::now();
+      const cv::Mat image = render_regions
+                                ? renderer_->RenderRegions(T_W_D, effects, render_regions_)
+                                : renderer_->Render(T_W_D, effects);
+      render_time_s_ += SecondsSince(t0);
+      double whole_render_s = 0.0;
+      bool rendered_whole = !render_regions;
+      const auto render_whole = [&] {
+        rendered_whole = true;
+        const auto start = std::chrono::steady_clock::now();
+        cv::Mat whole = renderer_->RenderLastFrameWhole();
+        whole_render_s += SecondsSince(start);
+        return whole;
+      };
       t0 = std::chrono::steady_clock::now();
-      const estimation::LocalizationFrame frame = localizer_->Localize(image, t_s, motion);
-      estimate_time_s_ += SecondsSince(t0);
+      const estimation::LocalizationFrame frame =
+          render_regions ? localizer_->Localize(image, t_s, plan, render_whole)
+                         : localizer_->Localize(image, t_s, plan);
+      estimate_time_s_ += SecondsSince(t0) - whole_render_s;
+      render_time_s_ += whole_render_s;
+      whole_renders_ += rendered_whole;
       ++frames_;
       full_frames_ += frame.full_frame;
       if (observer_) observer_(image, frame);

@@ -169,6 +169,7 @@ void ReadCamera(config::YamlFields f, const std::string& base_dir, CameraSensing
   f.Number("exposure_s", &p->exposure_s);
   f.Number("noise_sigma_dn", &p->render.noise_sigma_dn);
   f.Bool("parallel_render", &p->render.parallel);
+  f.Bool("render_searched_only", &p->render_searched_only);
   f.RejectUnknownKeys();
 }
 

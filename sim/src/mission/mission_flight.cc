@@ -158,6 +158,28 @@ std::string LandingOutcome(const core::Mission& mission, const MissionResult& re
   return "landed_off_target";
 }
 
+// The frames a phase flies on (docs/mission.md): take-off the base's; approaching, landing
+// and touchdown the site's; ascending (which looks for the target) and the failsafe either.
+// Touchdown keeps seeking the site although it is committed: the poses its re-searches find
+// centre the last 0.3 m (without them 5 of 100 camera campaign runs landed up to 17 mm further
+// off).
+RelativePoseSource::SoughtFrames FramesSought(const core::MissionCommand& command) {
+  switch (command.phase) {
+    case MissionPhase::kTakeOff:
+      return {true, false};
+    case MissionPhase::kApproaching:
+    case MissionPhase::kLanding:
+    case MissionPhase::kTouchdown:
+      return {command.site == core::LandingSite::kBase, command.site == core::LandingSite::kTarget};
+    case MissionPhase::kLanded:
+      return {false, false};
+    case MissionPhase::kAscending:
+    case MissionPhase::kFailsafe:
+      break;
+  }
+  return {};
+}
+
 bool OnGround(const QuadrotorPlant& plant) {
   for (int foot = 0; foot < 4; ++foot) {
     if (plant.contact().foot_surface(foot) == Surface::kGround) return true;
@@ -208,6 +230,7 @@ const core::AutopilotOutput& MissionFlight::Control() {
   const double t = plant_.time_s();
   if (filter_.primary != nullptr) filter_.primary->set_time(t);
   if (const auto sample = imu_.Poll(t, plant_)) autopilot_.OnImu(*sample);
+  pose_source_->Seek(FramesSought(autopilot_.mission_command()));
   if (const auto measurement = pose_source_->Poll(t, plant_.state())) {
     autopilot_.OnPose(*measurement);
   }
@@ -341,6 +364,8 @@ void MissionFlight::Summarize() {
   }
   if (camera_ != nullptr) {
     result.camera_frames = camera_->frames();
+    result.camera_full_frames = camera_->full_frames();
+    result.camera_whole_renders = camera_->whole_renders();
     result.render_time_s = camera_->render_time_s();
     result.estimate_time_s = camera_->estimate_time_s();
   }

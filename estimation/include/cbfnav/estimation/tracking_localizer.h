@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,12 +21,17 @@ struct BodyMotion {
 struct TrackingOptions {
   /// A full-frame search at least every this many frames (1: every frame, i.e. no tracking).
   int full_frame_every = 10;
-  /// While some layout is not being tracked (not yet seen, or lost), a full-frame search every
-  /// this many frames (<= full_frame_every): only such a search can find it.
+  /// While some sought layout is not being tracked (not yet seen, or lost), a full-frame search
+  /// every this many frames (<= full_frame_every): only such a search can find it.
   int search_untracked_every = 3;
-  /// A layout lost within this many frames is searched on the full frame every frame: a layout
-  /// at the image's edge or under motion blur comes and goes, and each frame it is not searched
-  /// is a frame without its pose.
+  /// While nothing is tracked and something is sought, every frame is searched whole for this
+  /// many frames (a drone climbing off its base, or one that lost every marker, needs a pose
+  /// soonest), then every search_untracked_every frames, the frames between searching nothing:
+  /// a camera that has seen nothing for this long is not helped by looking every frame.
+  int blind_search_frames = 300;
+  /// A sought layout lost within this many frames is searched on the full frame every frame: a
+  /// layout at the image's edge or under motion blur comes and goes, and each frame it is not
+  /// searched is a frame without its pose.
   int reacquire_frames = 15;
   /// The predicted region (the layout's markers grown by their quiet zone) is padded by pad_px
   /// plus pad_fraction of its larger side on every side.
@@ -41,12 +47,21 @@ struct TrackingOptions {
   std::string Validate() const;
 };
 
+/// What a frame's search will look at, decided before the image is seen (so that a simulated
+/// camera need render only that).
+struct SearchPlan {
+  bool full = true;  ///< the whole image, every layout
+  /// Per layout, when not full: its predicted region (nullopt: not tracked, not searched).
+  std::vector<std::optional<SearchRegion>> regions;
+};
+
 /// A MarkerLocalizer that follows the layouts from frame to frame: each layout posed in the last
 /// frame is predicted into this one from that pose and the body's motion since, and searched
 /// only in its padded image region, with its own dictionary and one threshold window matched to
-/// its predicted size. A full-frame search runs every full_frame_every frames (every
-/// search_untracked_every while a layout is not tracked), when nothing is tracked, and at once on
-/// the same image whenever a tracked layout is not found in its region.
+/// its predicted size. A full-frame search runs on the first frame, every full_frame_every frames
+/// (every search_untracked_every while a sought layout is not tracked, every frame for
+/// reacquire_frames after one was lost), and at once on the same image whenever a tracked layout
+/// is not found in its region.
 /// Holds the last poses: one instance per camera stream.
 class TrackingLocalizer {
  public:
@@ -60,8 +75,31 @@ class TrackingLocalizer {
   LocalizationFrame Localize(const cv::Mat& image, double stamp_s,
                              const std::optional<BodyMotion>& motion = std::nullopt);
 
+  /// The search the next frame gets, as Localize(image, stamp, motion) would do it.
+  SearchPlan PlanSearch(const std::optional<BodyMotion>& motion) const;
+
+  /// The whole image of a frame whose `image` held only the plan's regions.
+  using WholeImage = std::function<cv::Mat()>;
+  /// One camera frame searched as `plan` says (from PlanSearch, for this frame). When a tracked
+  /// layout is lost in its region, the frame is searched whole at once: in `whole()` when given,
+  /// else in `image`.
+  LocalizationFrame Localize(const cv::Mat& image, double stamp_s, const SearchPlan& plan,
+                             const WholeImage& whole = {});
+
+  /// Pixels around a search region that the detector may read (its corner refinement's reach
+  /// past a marker's quiet zone, with margin): an image must hold them for the search to be
+  /// that of the whole image.
+  static constexpr int kRegionReadMarginPx = 2;
+
   /// Forgets the tracks: the next frame is a full-frame search.
   void Reset();
+
+  /// Which layouts (in the constructor's order) the caller needs now; all until told. A layout
+  /// not sought and not tracked does not make frames be searched whole more often: it is still
+  /// found by the full-frame search every full_frame_every frames, and then tracked (with none
+  /// sought and none tracked, the frames between those searches search nothing). Throws
+  /// std::invalid_argument for a size other than the layouts'.
+  void SetSought(std::vector<bool> sought);
 
   const MarkerLocalizer& localizer() const { return localizer_; }
   const TrackingOptions& tracking() const { return tracking_; }
@@ -82,7 +120,10 @@ class TrackingLocalizer {
   MarkerLocalizer localizer_;
   TrackingOptions tracking_;
   std::vector<Track> tracks_;
-  int frames_since_full_ = 0;
+  std::vector<bool> sought_;
+  static constexpr int kFullSearchDue = 1 << 20;  // the first frame is searched whole
+  int frames_since_full_ = kFullSearchDue;
+  int frames_tracking_nothing_ = 0;
 };
 
 }  // namespace cbfnav::estimation

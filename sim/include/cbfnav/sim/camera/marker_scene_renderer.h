@@ -6,6 +6,7 @@
 #include <memory>
 #include <opencv2/core/mat.hpp>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "cbfnav/estimation/camera_model.h"
@@ -60,6 +61,17 @@ class MarkerSceneRenderer {
   /// 8-bit grey image at the camera's resolution seen from the true body pose T_W_D.
   cv::Mat Render(const Eigen::Isometry3d& T_W_D, const RenderEffects& effects = {});
 
+  /// The same frame as Render's, but only the pixels in `regions` (clipped to the image; none:
+  /// no pixel) are rendered, the rest are 0. Those pixels are Render's, bit for bit, read noise
+  /// included, and the random stream advances as Render's does; the cost is the regions' share.
+  /// A frame with a motion streak longer than 7 px is rendered whole.
+  cv::Mat RenderRegions(const Eigen::Isometry3d& T_W_D, const RenderEffects& effects,
+                        std::span<const cv::Rect> regions);
+
+  /// The last Render's frame, whole: the same pose, effects and read noise, for a caller that
+  /// asked for regions and then needed the rest (a tracked marker lost).
+  cv::Mat RenderLastFrameWhole();
+
   /// True corner pixels (cv::projectPoints, distortion included) of every marker wholly in the
   /// image and in front of the camera: what an ideal detector would return.
   std::vector<estimation::MarkerDetection> VisibleMarkers(const Eigen::Isometry3d& T_W_D) const;
@@ -69,6 +81,9 @@ class MarkerSceneRenderer {
 
  private:
   struct Scene;
+  void StartFrame(const Eigen::Isometry3d& T_W_D, const RenderEffects& effects);
+  cv::Mat RenderPixels(std::span<const cv::Rect> regions, bool whole);
+
   estimation::CameraModel camera_;
   std::vector<MarkedRobot> robots_;
   CameraRenderOptions options_;

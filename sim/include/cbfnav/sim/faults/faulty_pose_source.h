@@ -29,6 +29,7 @@ class FaultyPoseSource final : public RelativePoseSource {
   std::optional<core::RelativePoseMeasurement> Poll(double t_s, const PlantState& truth) override;
   void Reset() override;
   std::string_view name() const override { return inner_->name(); }
+  void Seek(SoughtFrames frames) override { inner_->Seek(frames); }
 
   /// What was injected so far (the pose fields of FaultCounts).
   const FaultCounts& counts() const { return counts_; }

@@ -36,6 +36,11 @@ struct CameraSensingParams {
   /// Region-of-interest tracking between frames (full_frame_every = 1: every frame searched
   /// whole). The rotation between frames is the gyroscope's (see CameraPoseSource::Poll).
   estimation::TrackingOptions tracking;
+  /// Render only what the tracked search reads (its regions, grown by what the detector reads
+  /// around them) and the whole frame only when the search needs it: the detector sees the same
+  /// pixels, so the flight is the same bit for bit, at a fraction of the rendering. Frames passed
+  /// to a frame observer are always whole.
+  bool render_searched_only = true;
 
   std::string Validate() const;
 };
@@ -60,6 +65,8 @@ class CameraPoseSource final : public RelativePoseSource {
   std::optional<core::RelativePoseMeasurement> Poll(double t_s, const PlantState& truth) override;
   void Reset() override;
   std::string_view name() const override { return "camera"; }
+  /// A frame not sought is not looked for while it is out of view (the localizer's SetSought).
+  void Seek(SoughtFrames frames) override;
 
   void set_frame_observer(FrameObserver observer) { observer_ = std::move(observer); }
   const estimation::MarkerLocalizer& localizer() const { return localizer_->localizer(); }
@@ -70,6 +77,8 @@ class CameraPoseSource final : public RelativePoseSource {
   int frames() const { return frames_; }
   /// Frames whose search was the whole image (the rest were tracked in regions).
   int full_frames() const { return full_frames_; }
+  /// Frames rendered whole (with render_searched_only, the rest only where searched).
+  int whole_renders() const { return whole_renders_; }
 
  private:
   CameraSensingParams params_;
@@ -88,6 +97,8 @@ class CameraPoseSource final : public RelativePoseSource {
   double estimate_time_s_ = 0.0;
   int frames_ = 0;
   int full_frames_ = 0;
+  int whole_renders_ = 0;
+  std::vector<cv::Rect> render_regions_;
 };
 
 /// The true body pose T_W^D of a plant state.

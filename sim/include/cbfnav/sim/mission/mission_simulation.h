@@ -151,6 +151,8 @@ struct MissionResult {
   std::vector<FilterEvent> filter_events;
   static constexpr std::size_t kMaxFilterEvents = 20;
   int camera_frames = 0;
+  int camera_full_frames = 0;    ///< searched whole (the rest in tracked regions)
+  int camera_whole_renders = 0;  ///< rendered whole (the rest only where searched)
   double render_time_s = 0.0, estimate_time_s = 0.0;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;  ///< simulated seconds per wall second

@@ -18,7 +18,18 @@ namespace cbfnav::sim {
 /// arrives now. Poll() must not throw; a frame it could not measure has valid = false.
 class RelativePoseSource {
  public:
+  /// Which robots' frames the mission needs now.
+  struct SoughtFrames {
+    bool base = true;
+    bool target = true;
+  };
+
   virtual ~RelativePoseSource() = default;
+
+  /// Tells the source which frames the mission needs from now on (both, until told): a source
+  /// may spend less on looking for the others. The camera's search does; what it returns of a
+  /// frame it still sees is unchanged.
+  virtual void Seek(SoughtFrames /*frames*/) {}
 
   virtual std::optional<core::RelativePoseMeasurement> Poll(double t_s,
                                                             const PlantState& truth) = 0;
