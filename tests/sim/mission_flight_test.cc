@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -125,6 +126,52 @@ TEST(CameraSensingFlight, RenderingOnlyTheSearchedRegionsFliesTheSameFlight) {
   EXPECT_EQ(whole.camera_whole_renders, whole.camera_frames);
   EXPECT_LT(regions.camera_whole_renders, 0.6 * regions.camera_frames);
   EXPECT_GT(regions.phase_time_s.count("landing"), 0u) << "the flight reached the landing";
+}
+
+// Resting on the base before lift-off the camera sees no whole marker, and its view does not
+// change: it is searched whole only at the every-10th-frame rate; once airborne, with nothing
+// tracked, every frame is (blind_search_frames) until the base is found.
+TEST(CameraSensingFlight, TheCameraSearchesLittleOnTheGroundAndEveryFrameOnceAirborne) {
+  MissionScenario s = Setting("setting1", Sensing::kCamera, "analytic");
+  s.max_time_s = 7.0;
+  struct Seen {
+    double t_s;
+    bool full, posed;
+  };
+  std::vector<Seen> frames;
+  const MissionResult r = MissionSimulation(s).Run(
+      {}, [&](const cv::Mat&, const estimation::LocalizationFrame& f) {
+        bool posed = false;
+        for (const auto& layout : f.layouts) posed = posed || layout.valid();
+        frames.push_back({f.stamp_s, f.full_frame, posed});
+      });
+  ASSERT_FALSE(r.rows.empty());
+  const double z0_m = r.rows.front().p_W_D_true.z();
+  double lift_off_s = -1.0;  // z down: 5 mm up
+  for (const TrajectoryRow& row : r.rows) {
+    if (row.p_W_D_true.z() < z0_m - 0.005) {
+      lift_off_s = row.t_s;
+      break;
+    }
+  }
+  ASSERT_GT(lift_off_s, 1.0) << "the drone rests on the base for a while";
+  int on_ground = 0, on_ground_full = 0, airborne_blind = 0, airborne_blind_full = 0;
+  bool seen = false;
+  for (const Seen& f : frames) {
+    seen = seen || f.posed;
+    // The landing gear's feet leave the base about 0.5 s after the body has risen 5 mm.
+    if (f.t_s < lift_off_s) {
+      ++on_ground;
+      on_ground_full += f.full;
+    } else if (f.t_s > lift_off_s + 0.6 && !seen) {
+      ++airborne_blind;
+      airborne_blind_full += f.full;
+    }
+  }
+  ASSERT_GT(on_ground, 20);
+  EXPECT_LE(on_ground_full, on_ground / 10 + 1);
+  EXPECT_GE(airborne_blind, 5) << "the base was found too soon after lift-off for this test";
+  EXPECT_EQ(airborne_blind_full, airborne_blind);
 }
 
 TEST(PassthroughFlight, WithoutTheBarriersTheBaseLeavesTheView) {

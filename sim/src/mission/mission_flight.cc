@@ -230,7 +230,14 @@ const core::AutopilotOutput& MissionFlight::Control() {
   const double t = plant_.time_s();
   if (filter_.primary != nullptr) filter_.primary->set_time(t);
   if (const auto sample = imu_.Poll(t, plant_)) autopilot_.OnImu(*sample);
-  pose_source_->Seek(FramesSought(autopilot_.mission_command()));
+  // Resting on the base before lift-off the camera is too close to see a whole marker, and the
+  // view does not change: nothing is sought until the flight controller's land detector (here
+  // the contact model) says airborne, and the search stays at its every-N-frames rate.
+  const core::MissionCommand& command = autopilot_.mission_command();
+  const bool resting_before_lift_off =
+      command.phase == MissionPhase::kTakeOff && plant_.contact().feet_in_contact() > 0;
+  pose_source_->Seek(resting_before_lift_off ? RelativePoseSource::SoughtFrames{false, false}
+                                             : FramesSought(command));
   if (const auto measurement = pose_source_->Poll(t, plant_.state())) {
     autopilot_.OnPose(*measurement);
   }
