@@ -1,6 +1,6 @@
-// Per camera frame at 640x400 and 1280x800 (the D455's binned and native colour sizes): render,
-// detect (default and ArUco3 with markers >= 5 % of the image, with the recall at 2 m), PnP,
-// Ceres refinement, covariance.
+// Per camera frame at 640x400 and 1280x800 (the D455's binned and native colour sizes): render
+// (whole, and only a tracked frame's regions), detect (default and ArUco3 with markers >= 5 % of
+// the image, with the recall at 2 m), PnP, Ceres refinement, covariance.
 // One thread (cv::setNumThreads(1)): the targets are on one core. Report the medians
 // (--benchmark_repetitions=5 --benchmark_report_aggregates_only=true).
 
@@ -11,9 +11,11 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
-#include "cbfnav/estimation/marker_localizer.h"
 #include "camera_scene.h"
+#include "cbfnav/estimation/marker_localizer.h"
+#include "cbfnav/estimation/tracking_localizer.h"
 #include "cbfnav/sim/camera/marker_scene_renderer.h"
 
 namespace {
@@ -68,8 +70,46 @@ void BM_Render(benchmark::State& state) {
 }
 BENCHMARK(BM_Render)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// Both dictionaries in one call (one candidate search), as the localizer does per frame. Arg 1: ArUco3. Counter recall_2m: the
-// fraction of the markers wholly in view at 2 m that were detected (checked after the loop).
+// A tracked frame as the camera sensing renders it (camera.render_searched_only): only the
+// regions the tracker plans from the last frame's poses (no motion between the frames), grown
+// by the detector's read margin. Counter area_fraction: those regions' share of the image.
+void BM_RenderTrackedRegions(benchmark::State& state) {
+  const int resolution = static_cast<int>(state.range(0));
+  const Setup& s = GetSetup(resolution);
+  std::vector<std::vector<cv::Rect>> regions(8);
+  double area = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    estimation::TrackingLocalizer tracker(s.camera, {s.base, s.target});
+    tracker.Localize(s.frames_1m[k], 0.0);
+    const estimation::SearchPlan plan = tracker.PlanSearch(estimation::BodyMotion{});
+    if (plan.full) {
+      state.SkipWithError("a view would be searched whole, not tracked");
+      return;
+    }
+    constexpr int m = estimation::TrackingLocalizer::kRegionReadMarginPx;
+    for (const auto& r : plan.regions) {
+      if (r)
+        regions[k].emplace_back(r->x_px - m, r->y_px - m, r->width_px + 2 * m,
+                                r->height_px + 2 * m);
+    }
+    for (const cv::Rect& r : regions[k]) area += r.area();
+  }
+  int k = 0;
+  cv::Mat image;
+  for (auto _ : state) {
+    image = s.renderer->RenderRegions(View(1.0, k % 8), {}, regions[k % 8]);
+    ++k;
+    benchmark::DoNotOptimize(image.data);
+  }
+  state.counters["area_fraction"] =
+      area / (8.0 * s.camera.intrinsics().width_px * s.camera.intrinsics().height_px);
+  state.SetLabel(Name(resolution));
+}
+BENCHMARK(BM_RenderTrackedRegions)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Both dictionaries in one call (one candidate search), as the localizer does per frame. Arg 1:
+// ArUco3. Counter recall_2m: the fraction of the markers wholly in view at 2 m that were detected
+// (checked after the loop).
 void BM_Detect(benchmark::State& state) {
   const int resolution = static_cast<int>(state.range(0));
   const Setup& s = GetSetup(resolution);
@@ -80,7 +120,8 @@ void BM_Detect(benchmark::State& state) {
   std::size_t k = 0, found = 0;
   for (auto _ : state) {
     const cv::Mat& image = s.frames_1m[k++ % 8];
-    found += detector.Detect(image, std::vector<std::string>{"DICT_6X6_250", "DICT_4X4_250"}).size();
+    found +=
+        detector.Detect(image, std::vector<std::string>{"DICT_6X6_250", "DICT_4X4_250"}).size();
   }
   std::size_t detected_2m = 0, visible_2m = 0;
   for (std::size_t i = 0; i < s.frames_2m.size(); ++i) {
