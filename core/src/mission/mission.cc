@@ -267,14 +267,20 @@ void Mission::Command(const MissionObservation& obs) {
   }
 }
 
-void Mission::AddTargetFovRows(const MissionObservation& obs, const FramePose& target_in_Dbar) {
+void Mission::EvaluateTargetImageRows(const BarrierFunction& barrier,
+                                      const MissionObservation& obs,
+                                      const FramePose& target_in_Dbar, BarrierRows* rows) {
   // The velocity frame is T (level at the drone): the marker's origin seen from the drone, in
   // T's axes, is -p_T^D and moves by -u (s = -1); the camera's true attitude in T is
-  // R_D^T = R_D^Dbar R_Dbar^T (docs/rect_fov.md).
+  // R_D^T = R_D^Dbar R_Dbar^T.
   BarrierContext context;
   context.R_D_B = obs.R_D_Dbar * target_in_Dbar.R_D_F();
   context.omega_D = obs.omega_D;
-  descending_fov_->EvaluateRows(-target_in_Dbar.p_F_D(), context, &fov_rows_);
+  barrier.EvaluateRows(-target_in_Dbar.p_F_D(), context, rows);
+}
+
+void Mission::AddTargetFovRows(const MissionObservation& obs, const FramePose& target_in_Dbar) {
+  EvaluateTargetImageRows(*descending_fov_, obs, target_in_Dbar, &fov_rows_);
   // The robust form only with robust_margin.descending, as the DCBF's: the ascent's 12 degree
   // floor leaves no room for the marker in the image below about 1 m.
   const bool robust = params_.robust_margin.descending;

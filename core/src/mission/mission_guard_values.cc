@@ -117,11 +117,7 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
 
 bool Mission::TargetWellInsideTheImage(const MissionObservation& obs) {
   if (switch_image_ == nullptr) return true;
-  // As the target rows beside the DCBF see it (AddTargetFovRows): the marker's origin from the
-  // drone in T's axes, the camera's true attitude in T.
-  BarrierContext context;
-  context.R_D_B = obs.R_D_Dbar * obs.target->pose.R_D_F();
-  switch_image_->EvaluateRows(-obs.target->pose.p_F_D(), context, &switch_image_rows_);
+  EvaluateTargetImageRows(*switch_image_, obs, obs.target->pose, &switch_image_rows_);
   for (int i = 0; i < switch_image_rows_.size; ++i) {
     if (!(switch_image_rows_.rows[i].h >= 0.0)) return false;
   }

@@ -156,6 +156,11 @@ class Mission {
   double DisturbanceBound(double t_s) const;
   /// The target marker's rect_fov rows (descending_fov_rows) into extra_rows_.
   void AddTargetFovRows(const MissionObservation& observation, const FramePose& target_in_Dbar);
+  /// `barrier`'s rows of the target's marker as the camera sees it now (docs/rect_fov.md): its
+  /// origin from the drone in T's axes, the camera's true attitude in T, the body rate.
+  static void EvaluateTargetImageRows(const BarrierFunction& barrier,
+                                      const MissionObservation& observation,
+                                      const FramePose& target_in_Dbar, BarrierRows* rows);
   void CommandTouchdown(const MissionObservation& observation);
   void CommandFailsafe(const MissionObservation& observation);
   void DetectContact(const MissionObservation& observation);
