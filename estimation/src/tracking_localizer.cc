@@ -51,12 +51,12 @@ TrackingLocalizer::TrackingLocalizer(CameraModel camera, std::vector<MarkerLayou
   sought_.assign(tracks_.size(), true);
 }
 
-void TrackingLocalizer::SetSought(std::vector<bool> sought) {
+void TrackingLocalizer::SetSought(std::span<const bool> sought) {
   if (sought.size() != tracks_.size()) {
     throw std::invalid_argument("TrackingLocalizer::SetSought: " + std::to_string(sought.size()) +
                                 " flags for " + std::to_string(tracks_.size()) + " layouts");
   }
-  sought_ = std::move(sought);
+  std::copy(sought.begin(), sought.end(), sought_.begin());  // the same size: no allocation
 }
 
 void TrackingLocalizer::Reset() {

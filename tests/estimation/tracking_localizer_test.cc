@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "cbfnav/sim/camera/marker_scene_renderer.h"
 #include "test_scene.h"
 
@@ -132,10 +134,10 @@ TEST(TrackingLocalizer, OnlySoughtLayoutsMakeFramesFullMoreOften) {
   options.blind_search_frames = 2;
   const std::vector<MarkerLayout> layouts = {testing::BaseLayout(), testing::TargetLayout()};
   const Eigen::Isometry3d away = testing::BodyPoseWithCameraAt({6.0, 6.0, -1.0}, 0.0);
-  const auto full_frames = [&](std::vector<bool> sought,
+  const auto full_frames = [&](std::array<bool, 2> sought,
                                const std::vector<Eigen::Isometry3d>& poses) {
     TrackingLocalizer tracker(s.camera, layouts, {}, options);
-    tracker.SetSought(std::move(sought));
+    tracker.SetSought(sought);
     std::vector<bool> full;
     for (std::size_t k = 0; k < poses.size(); ++k) {
       std::optional<BodyMotion> motion;
@@ -155,7 +157,8 @@ TEST(TrackingLocalizer, OnlySoughtLayoutsMakeFramesFullMoreOften) {
   // Lost at frame 2 (predicted out of view: searched whole), then whole for 3 frames more.
   EXPECT_EQ(full_frames({true, false}, leaving), (Frames{1, 0, 1, 1, 1, 1, 0, 1}));
   TrackingLocalizer tracker(s.camera, layouts);
-  EXPECT_THROW(tracker.SetSought({true}), std::invalid_argument);
+  const std::array<bool, 1> one{true};
+  EXPECT_THROW(tracker.SetSought(one), std::invalid_argument);
 }
 
 TEST(TrackingLocalizer, BadOptionsAreRejectedWithTheField) {

@@ -1,5 +1,6 @@
 #include "cbfnav/sim/mission/camera_pose_source.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -81,7 +82,8 @@ void CameraPoseSource::Reset() {
 }
 
 void CameraPoseSource::Seek(SoughtFrames frames) {
-  localizer_->SetSought({frames.base, frames.target});  // the layouts' order: base, target
+  const std::array<bool, 2> sought{frames.base, frames.target};  // the layouts' order
+  localizer_->SetSought(sought);
 }
 
 std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -98,8 +99,9 @@ class TrackingLocalizer {
   /// not sought and not tracked does not make frames be searched whole more often: it is still
   /// found by the full-frame search every full_frame_every frames, and then tracked (with none
   /// sought and none tracked, the frames between those searches search nothing). Throws
-  /// std::invalid_argument for a size other than the layouts'.
-  void SetSought(std::vector<bool> sought);
+  /// std::invalid_argument for a size other than the layouts'. Allocates nothing (the mission
+  /// calls it every position step).
+  void SetSought(std::span<const bool> sought);
 
   const MarkerLocalizer& localizer() const { return localizer_; }
   const TrackingOptions& tracking() const { return tracking_; }
