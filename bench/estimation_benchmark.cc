@@ -86,11 +86,8 @@ void BM_RenderTrackedRegions(benchmark::State& state) {
       state.SkipWithError("a view would be searched whole, not tracked");
       return;
     }
-    constexpr int m = estimation::TrackingLocalizer::kRegionReadMarginPx;
     for (const auto& r : plan.regions) {
-      if (r)
-        regions[k].emplace_back(r->x_px - m, r->y_px - m, r->width_px + 2 * m,
-                                r->height_px + 2 * m);
+      if (r) regions[k].push_back(estimation::TrackingLocalizer::PixelsRead(*r));
     }
     for (const cv::Rect& r : regions[k]) area += r.area();
   }

@@ -95,10 +95,8 @@ TEST(TrackingLocalizer, SearchingImagesRenderedOnlyWherePlannedGivesTheSamePoses
     const LocalizationFrame fa = a.Localize(whole.renderer.Render(Pose(k)), 0.0, motion);
     const SearchPlan plan = b.PlanSearch(motion);
     std::vector<cv::Rect> rects;
-    constexpr int m = TrackingLocalizer::kRegionReadMarginPx;
     for (const auto& r : plan.regions) {
-      if (r)
-        rects.emplace_back(r->x_px - m, r->y_px - m, r->width_px + 2 * m, r->height_px + 2 * m);
+      if (r) rects.push_back(TrackingLocalizer::PixelsRead(*r));
     }
     const cv::Mat image = plan.full ? regions.renderer.Render(Pose(k))
                                     : regions.renderer.RenderRegions(Pose(k), {}, rects);

@@ -119,12 +119,8 @@ std::optional<core::RelativePoseMeasurement> CameraPoseSource::Poll(double t_s,
       render_regions_.clear();
       const bool render_regions = params_.render_searched_only && !observer_ && !plan.full;
       if (render_regions) {
-        constexpr int margin = estimation::TrackingLocalizer::kRegionReadMarginPx;
         for (const std::optional<estimation::SearchRegion>& r : plan.regions) {
-          if (r) {
-            render_regions_.emplace_back(r->x_px - margin, r->y_px - margin,
-                                         r->width_px + 2 * margin, r->height_px + 2 * margin);
-          }
+          if (r) render_regions_.push_back(estimation::TrackingLocalizer::PixelsRead(*r));
         }
       }
       auto t0 = std::chrono::steady_clock::now();

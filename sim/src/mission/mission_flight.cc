@@ -162,11 +162,13 @@ std::string LandingOutcome(const core::Mission& mission, const MissionResult& re
 // and touchdown the site's; ascending (which looks for the target) and the failsafe either.
 // Touchdown keeps seeking the site although it is committed: the poses its re-searches find
 // centre the last 0.3 m (without them 5 of 100 camera campaign runs landed up to 17 mm further
-// off).
-RelativePoseSource::SoughtFrames FramesSought(const core::MissionCommand& command) {
+// off). Resting on the base before lift-off (`resting`: the flight controller's land detector,
+// here the contact model) the camera is too close to see a whole marker and its view does not
+// change: nothing is sought, and the search stays at its every-N-frames rate.
+RelativePoseSource::SoughtFrames FramesSought(const core::MissionCommand& command, bool resting) {
   switch (command.phase) {
     case MissionPhase::kTakeOff:
-      return {true, false};
+      return {!resting, false};
     case MissionPhase::kApproaching:
     case MissionPhase::kLanding:
     case MissionPhase::kTouchdown:
@@ -230,14 +232,8 @@ const core::AutopilotOutput& MissionFlight::Control() {
   const double t = plant_.time_s();
   if (filter_.primary != nullptr) filter_.primary->set_time(t);
   if (const auto sample = imu_.Poll(t, plant_)) autopilot_.OnImu(*sample);
-  // Resting on the base before lift-off the camera is too close to see a whole marker, and the
-  // view does not change: nothing is sought until the flight controller's land detector (here
-  // the contact model) says airborne, and the search stays at its every-N-frames rate.
-  const core::MissionCommand& command = autopilot_.mission_command();
-  const bool resting_before_lift_off =
-      command.phase == MissionPhase::kTakeOff && plant_.contact().feet_in_contact() > 0;
-  pose_source_->Seek(resting_before_lift_off ? RelativePoseSource::SoughtFrames{false, false}
-                                             : FramesSought(command));
+  pose_source_->Seek(
+      FramesSought(autopilot_.mission_command(), plant_.contact().feet_in_contact() > 0));
   if (const auto measurement = pose_source_->Poll(t, plant_.state())) {
     autopilot_.OnPose(*measurement);
   }

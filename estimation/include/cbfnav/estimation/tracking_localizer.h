@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <opencv2/core/types.hpp>
 #include <optional>
 #include <span>
 #include <string>
@@ -91,6 +92,12 @@ class TrackingLocalizer {
   /// past a marker's quiet zone, with margin): an image must hold them for the search to be
   /// that of the whole image.
   static constexpr int kRegionReadMarginPx = 2;
+  /// The pixels a search of `region` may read: the region grown by kRegionReadMarginPx (not
+  /// clipped to the image).
+  static cv::Rect PixelsRead(const SearchRegion& region) {
+    constexpr int m = kRegionReadMarginPx;
+    return {region.x_px - m, region.y_px - m, region.width_px + 2 * m, region.height_px + 2 * m};
+  }
 
   /// Forgets the tracks: the next frame is a full-frame search.
   void Reset();
