@@ -24,9 +24,11 @@ const std::string kConfigs = std::string(CBFNAV_SOURCE_DIR) + "/configs/";
 
 CampaignConfig Nominal() { return LoadCampaignConfig(kConfigs + "campaign_nominal.yaml"); }
 
-// A campaign file on setting 1 with this `campaign:` section.
+// A campaign file on setting 1 with this `campaign:` section, named after the test: ctest -j2
+// runs the tests as parallel processes, which must not write each other's file.
 std::string CampaignFile(const std::string& section) {
-  const std::string path = testing::TempDir() + "/campaign_test.yaml";
+  const std::string path = testing::TempDir() + "/campaign_test_" +
+                           testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml";
   std::ofstream(path) << "mission: " << kConfigs << "setting1.yaml\ncampaign:\n" << section;
   return path;
 }
