@@ -45,6 +45,8 @@ struct FlightStep {
   const PlantState& truth;
   const World& world;
   const core::Autopilot& autopilot;
+  const ImuSensor& imu;
+  const core::ImuSample& imu_sample;  // the newest
 };
 
 // The random sources' indices of MissionSimulation::Run (mission_simulation.cc, SeedIndex).
@@ -69,12 +71,16 @@ void FlyAsTheMission(const MissionScenario& s, const std::function<void(const Fl
   IdealPoseSensor pose_sensor(pose_params, world);
   core::Autopilot autopilot(s.autopilot, core::MakeSafetyFilter(s.filter, s.filter_options));
   plant.Reset(plant.RestingState(s.start_xy_W_m.x(), s.start_xy_W_m.y(), 0.0, s.start_yaw_rad));
+  core::ImuSample newest;
   while (plant.time_s() < s.max_time_s) {
     const double t = plant.time_s();
-    if (const auto sample = imu.Poll(t, plant)) autopilot.OnImu(*sample);
+    if (const auto sample = imu.Poll(t, plant)) {
+      autopilot.OnImu(*sample);
+      newest = *sample;
+    }
     if (const auto m = pose_sensor.Poll(t, plant.state())) autopilot.OnPose(*m);
     const core::AutopilotOutput& out = autopilot.Step(t, plant.dt_s());
-    if (out.position_step) each({t, plant.state(), world, autopilot});
+    if (out.position_step) each({t, plant.state(), world, autopilot, imu, newest});
     if (autopilot.mission_command().phase >= MissionPhase::kTouchdown) return;
     plant.Step(out.rotor_speed_radps, wind.Step());
   }
@@ -226,13 +232,14 @@ std::pair<double, double> NeesInterval(double dof, int samples) {
 }
 
 // The requirement, as configured. It FAILS today (docs/navigation.md, "Measured"):
-// seeds 11-18, 323 samples 2 s apart: NEES 7.63 against [5.63, 6.38]; position 1.69 (3 dof:
-// conservative), velocity 6.05 (3 dof: overconfident by 2 in variance); the mission's scalar
+// seeds 11-18, 323 samples 2 s apart: NEES 7.44 against [5.63, 6.38]; position 1.68 (3 dof:
+// conservative), velocity 5.90 (3 dof: overconfident by 2 in variance); the mission's scalar
 // |e_p|^2 / (3 position_sigma_m^2) is 4.3, as position_sigma_m leaves out the tilt's share
 // (range x attitude_sigma_rad) of the position in F. The velocity's overconfidence is the flight
-// controller's tilt error wandering (the gyroscope's errors through its levelling, which the
-// filter's velocity noise, the accelerometer's alone, leaves out): VelocityIsConsistentWith...
-// shows the fix. Enable once the filter's default velocity noise includes it.
+// controller's tilt error wandering (the gyroscope's misalignment and bias through its levelling,
+// DISABLED_NeesDiagnosis; the filter's velocity noise, the accelerometer's alone, leaves it out):
+// VelocityIsConsistentWith... shows a white density that covers it. Enable once the filter
+// models it (docs/navigation.md names what was tried).
 TEST(NavigationFlight, DISABLED_NeesIsConsistentOnThePaperSettings) {
   // GIVEN the paper's two settings, ideal sensing (30 Hz, 50 ms latency) and the MEMS IMU, on
   // seeds the filter was not tuned on, flown until touchdown
@@ -260,9 +267,10 @@ TEST(NavigationFlight, ThePositionFlownOnIsNotOverconfident) {
 }
 
 TEST(NavigationFlight, VelocityIsConsistentWithTheTiltWanderInTheFiltersNoise) {
-  // GIVEN the filter's velocity noise raised from the accelerometer's density to include the
-  // flight controller's tilt error wander g N_g tau_tilt (the gyroscope's noise integrated over
-  // the levelling's time constant: 0.012 m/s^2/sqrt(Hz) from the IMU model, not fitted)
+  // GIVEN the filter's velocity noise raised from the accelerometer's density by
+  // g N_g tau_tilt = 0.012 m/s^2/sqrt(Hz), a white density the size of the flight controller's
+  // tilt wander (first derived from the gyroscope's noise; DISABLED_NeesDiagnosis shows that
+  // the wander comes from its misalignment and bias, so the size is right, not the mechanism)
   const NeesStats stats = FlightNees(11, 14, [](MissionScenario* s) {
     const ImuParams& imu = s->sim.imu;
     const double wander =
@@ -271,7 +279,7 @@ TEST(NavigationFlight, VelocityIsConsistentWithTheTiltWanderInTheFiltersNoise) {
     density = std::hypot(density, wander);
   });
   ASSERT_GT(stats.samples, 50);
-  // THEN the velocity's NEES (3 degrees of freedom) lies in its 95 % interval (3.16 measured)
+  // THEN the velocity's NEES (3 degrees of freedom) lies in its 95 % interval (3.11 measured)
   const auto [lo, hi] = NeesInterval(3.0, stats.samples);
   EXPECT_GT(stats.nees_velocity, lo);
   EXPECT_LT(stats.nees_velocity, hi);
@@ -303,6 +311,21 @@ TEST(NavigationFlight, DISABLED_NeesDiagnosis) {
     s->sim.imu.accel.turn_on_bias_sigma = s->sim.imu.accel.bias_random_walk = 0.0;
     s->sim.imu.accel.scale_error_sigma = s->sim.imu.accel.misalignment_sigma_rad = 0.0;
   });
+  std::printf("gyroscope without noise:\n");
+  FlightNees(11, 14, [](MissionScenario* s) { s->sim.imu.gyro.noise_density = 0.0; });
+  std::printf("gyroscope without bias:\n");
+  FlightNees(11, 14, [](MissionScenario* s) {
+    s->sim.imu.gyro.turn_on_bias_sigma = s->sim.imu.gyro.bias_random_walk = 0.0;
+  });
+  std::printf("gyroscope without scale error:\n");
+  FlightNees(11, 14, [](MissionScenario* s) { s->sim.imu.gyro.scale_error_sigma = 0.0; });
+  std::printf("gyroscope without misalignment:\n");
+  FlightNees(11, 14, [](MissionScenario* s) { s->sim.imu.gyro.misalignment_sigma_rad = 0.0; });
+  std::printf("gyroscope without bias, scale error and misalignment (its noise kept):\n");
+  FlightNees(11, 14, [](MissionScenario* s) {
+    s->sim.imu.gyro.turn_on_bias_sigma = s->sim.imu.gyro.bias_random_walk = 0.0;
+    s->sim.imu.gyro.scale_error_sigma = s->sim.imu.gyro.misalignment_sigma_rad = 0.0;
+  });
   std::printf("perfect IMU (no errors at all):\n");
   FlightNees(11, 14, WithoutImuErrors);
   std::printf("no wind:\n");
@@ -310,6 +333,44 @@ TEST(NavigationFlight, DISABLED_NeesDiagnosis) {
     s->sim.wind.mean_speed_mps = 0.0;
     s->sim.wind.turbulence = false;
   });
+}
+
+// A tool, not a check: the flight controller's tilt error (its attitude estimate against the
+// truth, as a rotation vector, about N's level axes) on the flights of DISABLED_NeesDiagnosis:
+// the table in docs/navigation.md ("Where it comes from"). Run with
+// --gtest_also_run_disabled_tests.
+TEST(NavigationFlight, DISABLED_TiltErrorOfTheFlightController) {
+  for (const std::string setting : {"setting1", "setting2"}) {
+    for (std::uint64_t seed = 11; seed <= 14; ++seed) {
+      std::vector<Eigen::Vector2d> tilt;  // every position step, rad
+      double yaw_turned_rad = 0.0;
+      FlyAsTheMission(IdealSetting(setting, seed), [&](const FlightStep& s) {
+        const Eigen::Matrix3d R_N_D_true = s.imu.R_N_W() * s.truth.q_W_D.toRotationMatrix();
+        const Eigen::AngleAxisd error(s.imu_sample.q_N_D.toRotationMatrix() *
+                                      R_N_D_true.transpose());
+        tilt.push_back((error.angle() * error.axis()).head<2>());
+        yaw_turned_rad += std::abs(s.truth.omega_D.z()) * 0.01;
+      });
+      const auto correlation = [&](std::size_t lag) {
+        double sum = 0.0, sum0 = 0.0;
+        for (std::size_t k = 0; k < tilt.size(); ++k) {
+          sum0 += tilt[k].squaredNorm();
+          if (k + lag < tilt.size()) sum += tilt[k].dot(tilt[k + lag]);
+        }
+        return sum / sum0;
+      };
+      double sum2 = 0.0, worst = 0.0;
+      for (const Eigen::Vector2d& t : tilt) {
+        sum2 += t.squaredNorm();
+        worst = std::max(worst, t.norm());
+      }
+      std::printf("%s seed %d: %.1f s flown, tilt error RMS per axis %.1f mrad, largest %.1f mrad, "
+                  "correlation at 5 s %.2f, at 10 s %.2f; yaw turned %.2f rad\n",
+                  setting.c_str(), static_cast<int>(seed), 0.01 * tilt.size(),
+                  1e3 * std::sqrt(sum2 / (2.0 * tilt.size())), 1e3 * worst, correlation(500),
+                  correlation(1000), yaw_turned_rad);
+    }
+  }
 }
 
 // The variance of the double integral over [0, tau] of a stationary process of variance var and
