@@ -155,6 +155,61 @@ def top_view(cols, summary, path):
     plt.close(fig)
 
 
+def image_plane(cols, summary, path):
+    """The protected layout in the real image, as Fig. 4 shows the base in the camera frame: the
+    outer corners of the base's array (ascending) and of the target's marker (approaching,
+    landing), with the image's border, and their margin to it over time. Take-off (the array
+    too close to fit) and touchdown (below the landing region) are left out."""
+    if "u0_px" not in cols:
+        return False
+    width = summary.get("camera", {}).get("width_px", 640)
+    height = summary.get("camera", {}).get("height_px", 400)
+    u = np.stack([cols[f"u{k}_px"] for k in range(4)], axis=1)
+    v = np.stack([cols[f"v{k}_px"] for k in range(4)], axis=1)
+    seen = np.isfinite(u).all(axis=1) & np.isfinite(v).all(axis=1)
+    fig, (ax, ax_margin) = plt.subplots(2, 1, figsize=(7, 8), gridspec_kw={"height_ratios": [3, 2]})
+    lo, hi_u, hi_v = -0.5, width - 0.5, height - 0.5
+    ax.plot([lo, hi_u, hi_u, lo, lo], [lo, lo, hi_v, hi_v, lo], "k-", lw=1.2, label="image border")
+    guarded = np.isin(cols["phase"], ["ascending", "approaching", "landing"])
+    seen &= guarded
+    for phase, colour in PHASE_COLOURS.items():
+        mask = seen & (cols["phase"] == phase)
+        if not mask.any():
+            continue
+        for k in range(4):
+            ax.plot(u[mask, k], v[mask, k], ".", ms=1.2, color=colour,
+                    label=phase if k == 0 else None)
+    # The protected rectangle every 2 s, so that its extent reads as well as its corners' paths.
+    t = cols["t_s"]
+    order = [0, 1, 3, 2, 0]  # corners x_min y_min, x_max y_min, x_max y_max, x_min y_max
+    last = -math.inf
+    for i in np.flatnonzero(seen):
+        if t[i] - last < 2.0:
+            continue
+        last = t[i]
+        ax.plot(u[i, order], v[i, order], "-", lw=0.5,
+                color=PHASE_COLOURS.get(cols["phase"][i], "k"), alpha=0.6)
+    span = max(width, height) * 0.35
+    ax.set_xlim(lo - span, hi_u + span)
+    ax.set_ylim(hi_v + span, lo - span)  # image rows grow downward
+    ax.set_aspect("equal")
+    ax.set_xlabel("u [px]")
+    ax.set_ylabel("v [px]")
+    ax.set_title("Protected marker corners in the real image (true camera pose)")
+    ax.legend(fontsize=7, markerscale=5, loc="upper right")
+    inside = np.minimum.reduce([u - lo, hi_u - u, v - lo, hi_v - v])  # px to the nearest edge
+    # A corner far out (NaN) counts as half an image out.
+    margin = np.where(guarded, np.nan_to_num(inside, nan=-0.5 * height).min(axis=1), np.nan)
+    by_phase(ax_margin, cols, t, margin)
+    ax_margin.axhline(0.0, color="k", lw=0.8)
+    ax_margin.set_xlabel("time [s]")
+    ax_margin.set_ylabel("nearest corner to the border [px]\n(< 0: out of the image)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__, file=sys.stderr)
@@ -169,10 +224,12 @@ def main():
         "dcbf_funnel.png": lambda p: dcbf_funnel(cols, summary, p),
         "adaptive_tracking.png": lambda p: adaptive(cols, p),
         "top_view.png": lambda p: top_view(cols, summary, p),
+        "image_plane.png": lambda p: image_plane(cols, summary, p),
     }
     for name, draw in figures.items():
         path = os.path.join(fig_dir, name)
-        draw(path)
+        if draw(path) is False:  # the run's trajectory lacks the figure's columns
+            continue
         print(path)
     return 0
 

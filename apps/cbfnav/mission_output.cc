@@ -77,7 +77,8 @@ void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& pat
          "ux_nom_mps,uy_nom_mps,uz_nom_mps,ux_mps,uy_mps,uz_mps,"
          "vx_des_mps,vy_des_mps,vz_des_mps,ex_mps,ey_mps,ez_mps,"
          "h_v,h_d,h_v_true,h_d_true,K1,K2,K3,kappa_hat_N,m_hat_kg,"
-         "filtered,filter_status,qp_status,solve_time_s,pose_loss,wind_speed_mps\n";
+         "filtered,filter_status,qp_status,solve_time_s,pose_loss,wind_speed_mps,"
+         "u0_px,v0_px,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px\n";
   for (const sim::TrajectoryRow& r : result.rows) {
     Put(out, r.t_s);
     out << ',' << core::ToString(r.phase) << ',';
@@ -107,8 +108,14 @@ void WriteTrajectoryCsv(const sim::MissionResult& result, const std::string& pat
     out << ',' << r.h_v_true << ',' << r.h_d_true << ',' << r.dcbf.K1 << ',' << r.dcbf.K2 << ','
         << r.dcbf.K3 << ',' << r.kappa_hat_N << ',' << r.m_hat_kg << ',' << (r.pose_trusted ? 1 : 0)
         << ',' << core::ToString(r.filter_status) << ',' << solvers::ToString(r.qp_status) << ','
-        << r.solve_time_s << ',' << core::ToString(r.pose_loss) << ',' << r.wind_speed_mps
-        << '\n';
+        << r.solve_time_s << ',' << core::ToString(r.pose_loss) << ',' << r.wind_speed_mps;
+    for (const Eigen::Vector2d& uv : r.protected_corners_px) {
+      out << ',';
+      Put(out, uv.x());
+      out << ',';
+      Put(out, uv.y());
+    }
+    out << '\n';
   }
   if (!out) throw std::runtime_error(path + ": write failed");
 }
@@ -199,7 +206,9 @@ nlohmann::json SummaryJson(const sim::MissionScenario& scenario, const sim::Miss
       {"backend_hold_events", r.backend_hold_events},
       {"filter_events", filter_events},
       {"camera",
-       {{"frames", r.camera_frames},
+       {{"width_px", scenario.camera.camera.intrinsics().width_px},
+        {"height_px", scenario.camera.camera.intrinsics().height_px},
+        {"frames", r.camera_frames},
         {"full_frames", r.camera_full_frames},
         {"whole_renders", r.camera_whole_renders},
         {"render_time_s", r.render_time_s},

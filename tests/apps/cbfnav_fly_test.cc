@@ -97,6 +97,24 @@ TEST(CbfnavFly, AFailedFigureIsAWarningUnlessStrict) {
   EXPECT_EQ(strict.exit_code, 3);
 }
 
+TEST(CbfnavFly, TheFiguresIncludeTheProtectedCornersInTheImage) {
+  const fs::path dir = TestDir();
+  const FlyRun run = Fly("--config " + kSetting1 + " --sensing ideal --strict --out " +
+                         (dir / "out").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  // The image-plane figure (docs/rect_fov.md, "Figures") beside the paper's, from the
+  // trajectory's corner columns.
+  const std::string header = ReadFile(dir / "out" / "trajectory.csv").substr(0, 2000);
+  EXPECT_THAT(header, HasSubstr(",u0_px,v0_px,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px\n"));
+  for (const char* figure : {"vcbf_cone.png", "barrier_values.png", "dcbf_funnel.png",
+                             "adaptive_tracking.png", "top_view.png", "image_plane.png"}) {
+    const fs::path path = dir / "out" / "figures" / figure;
+    EXPECT_THAT(run.out, HasSubstr(path.string())) << figure;
+    ASSERT_TRUE(fs::exists(path)) << figure;
+    EXPECT_GT(fs::file_size(path), 10000u) << figure;
+  }
+}
+
 TEST(CbfnavFly, AMissionThatDoesNotLandExitsOne) {
   const fs::path dir = TestDir();
   const FlyRun run = Fly("--config " + ShortSetting1(dir, 3.0).string() +

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cbfnav/core/barriers/rect_fov_cbf.h"
 #include "cbfnav/sim/mission/marker_visibility.h"
 #include "cbfnav/sim/mission/mission_config.h"
 #include "cbfnav/sim/mission/mission_simulation.h"
@@ -86,6 +87,59 @@ TEST(MarkerVisibilityTest, CornersOfTheLayoutsWhereTheWorldPutsThem) {
   EXPECT_TRUE(visibility.BaseInImage(T_W_D));
 }
 
+TEST(MarkerVisibilityTest, TheBaseArraysOuterCornersAreTheRectangleRectFovProtects) {
+  // The rectangle bounding the base array's marker corners is the one RectFovCbfParams
+  // protects by default, corner for corner in its row order.
+  const MissionScenario s = LoadMissionScenario(std::string(CBFNAV_SOURCE_DIR) +
+                                                "/configs/setting1.yaml");
+  const std::vector<Eigen::Vector3d> outer =
+      OuterCornersInW(s.camera.base_layout, Eigen::Isometry3d::Identity());
+  const core::RectFovCbf rect_fov;
+  ASSERT_EQ(outer.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR((outer[k] - rect_fov.corners_F()[k]).norm(), 0.0, 1e-9) << "corner " << k;
+  }
+  // Every marker corner lies in that rectangle.
+  for (const Eigen::Vector3d& p : MarkerCornersInW(s.camera.base_layout,
+                                                   Eigen::Isometry3d::Identity())) {
+    EXPECT_GE(p.x(), outer[0].x() - 1e-12);
+    EXPECT_LE(p.x(), outer[3].x() + 1e-12);
+    EXPECT_GE(p.y(), outer[0].y() - 1e-12);
+    EXPECT_LE(p.y(), outer[3].y() + 1e-12);
+  }
+  EXPECT_TRUE(OuterCornersInW(estimation::MarkerLayout{}, Eigen::Isometry3d::Identity()).empty());
+}
+
+TEST(MarkerVisibilityTest, TheOuterCornersImageWhereTheyAreByHand) {
+  const MissionScenario s = LoadMissionScenario(std::string(CBFNAV_SOURCE_DIR) +
+                                                "/configs/setting1.yaml");
+  const World world(s.sim.world);
+  const MarkerVisibility visibility(PinholeCamera(), s.camera.base_layout, s.camera.target_layout,
+                                    world);
+  // 1 m above the base, level, yaw 0: the corner (x, y, 0) images at u = 320 y / 0.9 + 319.5,
+  // v = -320 (x + 0.1) / 0.9 + 199.5 (TheImageEdgesWhereTheyAreByHand). The first corner,
+  // (-0.33, -0.23): u = 237.72, v = 275.94; the last, (0.13, 0.23): u = 401.28, v = 117.72.
+  const ImageCorners uv = visibility.BaseOuterCornersPx(Hover());
+  EXPECT_NEAR(uv[0].x(), 320.0 * -0.23 / 0.9 + 319.5, 1e-9);
+  EXPECT_NEAR(uv[0].y(), -320.0 * (-0.33 + 0.1) / 0.9 + 199.5, 1e-9);
+  EXPECT_NEAR(uv[3].x(), 320.0 * 0.23 / 0.9 + 319.5, 1e-9);
+  EXPECT_NEAR(uv[3].y(), -320.0 * (0.13 + 0.1) / 0.9 + 199.5, 1e-9);
+  // Not clipped to the image: 0.3 m above the base, the aft corners image below its bottom
+  // edge (v = -320 (-0.33 + 0.1) / 0.2 + 199.5 = 567.5 px, the image ends at 399.5).
+  Eigen::Isometry3d low = Hover();
+  low.translation().z() = -0.3;
+  EXPECT_NEAR(visibility.BaseOuterCornersPx(low)[0].y(), 567.5, 1e-9);
+  // Far out (more than half an image past the border) and behind the camera: NaN.
+  Eigen::Isometry3d lower = Hover();
+  lower.translation().z() = -0.15;  // v = -320 (-0.23) / 0.05 + 199.5 = 1671.5 px: far out
+  EXPECT_TRUE(std::isnan(visibility.BaseOuterCornersPx(lower)[0].y()));
+  Eigen::Isometry3d below = Hover();
+  below.translation().z() = 0.5;  // under the base's plane: everything is behind the camera
+  for (const Eigen::Vector2d& p : visibility.BaseOuterCornersPx(below)) {
+    EXPECT_TRUE(std::isnan(p.x()) && std::isnan(p.y()));
+  }
+}
+
 TEST(MarkerVisibilityTest, AFlownMissionRecordsItsMarkersAndItsHighestAltitude) {
   MissionScenario s = LoadMissionScenario(std::string(CBFNAV_SOURCE_DIR) +
                                           "/configs/setting1.yaml");
@@ -110,6 +164,25 @@ TEST(MarkerVisibilityTest, AFlownMissionRecordsItsMarkersAndItsHighestAltitude) 
   EXPECT_EQ(r.base_markers_out_s.size(), r.phase_time_s.size());
   EXPECT_EQ(r.target_markers_out_s.count("takeoff"), 0u);
   EXPECT_LE(r.target_markers_out_s.at("landing"), r.phase_time_s.at("landing"));
+  // Every row carries where its phase's protected layout images: the base's array while
+  // ascending, the target's marker while landing (whose 13 cm marker, seen from above, spans
+  // at least 20 px), nothing once landed.
+  int ascending = 0, landing = 0, landed = 0;
+  for (const TrajectoryRow& row : r.rows) {
+    const ImageCorners& uv = row.protected_corners_px;
+    const bool finite = std::all_of(uv.begin(), uv.end(), [](const Eigen::Vector2d& p) {
+      return p.allFinite();
+    });
+    if (row.phase == core::MissionPhase::kAscending) ascending += finite;
+    if (row.phase == core::MissionPhase::kLanding) {
+      landing += finite;
+      EXPECT_GT((uv[3] - uv[0]).norm(), 20.0) << "t = " << row.t_s;
+    }
+    if (row.phase == core::MissionPhase::kLanded) landed += uv[0].array().isNaN().all();
+  }
+  EXPECT_GT(ascending, 100);
+  EXPECT_GT(landing, 100);
+  EXPECT_GT(landed, 10);
 }
 
 }  // namespace

@@ -128,6 +128,24 @@ void RecordMarkersOut(const MarkerVisibility& visibility, const Eigen::Isometry3
   }
 }
 
+// The outer corners of the layout the phase keeps in view, in the real image (base while
+// climbing, target while descending to it).
+std::array<Eigen::Vector2d, 4> ProtectedCornersPx(const MarkerVisibility& visibility,
+                                                  const Eigen::Isometry3d& T_W_D,
+                                                  MissionPhase phase) {
+  switch (phase) {
+    case MissionPhase::kTakeOff:
+    case MissionPhase::kAscending:
+      return visibility.BaseOuterCornersPx(T_W_D);
+    case MissionPhase::kApproaching:
+    case MissionPhase::kLanding:
+    case MissionPhase::kTouchdown:
+      return visibility.TargetOuterCornersPx(T_W_D);
+    default:
+      return TrajectoryRow::NanCorners();
+  }
+}
+
 // The barrier's value at the true state: the smallest of its rows, with the true body frame for
 // the camera's (camera axes are body axes) and R_D^W to place what is fixed in W.
 double TrueValue(const core::BarrierFunction& barrier, const Eigen::Vector3d& p_D_W,
@@ -265,6 +283,7 @@ void MissionFlight::RecordPositionStep(const core::AutopilotOutput& out) {
     result_->pose_lost_s[std::string(phase)] += period_s;
   }
   RecordMarkersOut(visibility_, BodyPose(truth), command.phase, period_s, result_);
+  row.protected_corners_px = ProtectedCornersPx(visibility_, BodyPose(truth), command.phase);
   if (command.phase == MissionPhase::kTakeOff || command.phase == MissionPhase::kAscending) {
     KeepMin(&result_->min_h_v, phase, row.h_v_true);
   }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -22,6 +23,17 @@ bool AllInImage(const estimation::CameraModel& camera, const Eigen::Isometry3d& 
 std::vector<Eigen::Vector3d> MarkerCornersInW(const estimation::MarkerLayout& layout,
                                               const Eigen::Isometry3d& T_W_F);
 
+/// The rectangle that bounds a layout's marker corners in F's x-y plane (at their mean z_F), its
+/// corners in W in RectFovCbf's order (x_min y_min, x_max y_min, x_min y_max, x_max y_max): the
+/// layout's extent, which the rect_fov barrier protects. Empty for a layout without markers.
+std::vector<Eigen::Vector3d> OuterCornersInW(const estimation::MarkerLayout& layout,
+                                             const Eigen::Isometry3d& T_W_F);
+
+/// Four points' image positions in the real camera, px, distortion included and not clipped
+/// to the image (which spans [-0.5, size - 0.5]); NaN for a point behind the camera or more than
+/// half an image beyond its border (where the distortion model means nothing).
+using ImageCorners = std::array<Eigen::Vector2d, 4>;
+
 /// The markers-in-view check of MissionResult::base_markers_out_s and target_markers_out_s:
 /// the base's and the target's marker corners, fixed in W, against the real camera.
 class MarkerVisibility {
@@ -34,10 +46,15 @@ class MarkerVisibility {
   bool has_target() const { return !target_W_.empty(); }
   bool BaseInImage(const Eigen::Isometry3d& T_W_D) const;
   bool TargetInImage(const Eigen::Isometry3d& T_W_D) const;
+  /// Where the layout's outer corners (OuterCornersInW) image from T_W_D; all NaN for a layout
+  /// without markers. The trajectory's image-plane columns (docs/rect_fov.md, "Figures").
+  ImageCorners BaseOuterCornersPx(const Eigen::Isometry3d& T_W_D) const;
+  ImageCorners TargetOuterCornersPx(const Eigen::Isometry3d& T_W_D) const;
 
  private:
   estimation::CameraModel camera_;
   std::vector<Eigen::Vector3d> base_W_, target_W_;
+  std::vector<Eigen::Vector3d> base_outer_W_, target_outer_W_;
 };
 
 }  // namespace cbfnav::sim

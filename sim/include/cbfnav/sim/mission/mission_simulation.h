@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -72,6 +73,17 @@ struct TrajectoryRow {
   core::PoseLossResponse pose_loss = core::PoseLossResponse::kNone;
   double wind_speed_mps = 0.0;
   Eigen::Vector4d rotor_speed_radps = Eigen::Vector4d::Zero();  ///< what the motors were sent
+  /// Where the phase's protected layout images in the real camera, px: the outer corners
+  /// (MarkerVisibility) of the base's array in take-off and ascending, of the target's from
+  /// approaching to touchdown; NaN in other phases, far out of the image (ImageCorners), and
+  /// onboard.
+  std::array<Eigen::Vector2d, 4> protected_corners_px = NanCorners();
+
+  static std::array<Eigen::Vector2d, 4> NanCorners() {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {Eigen::Vector2d(nan, nan), Eigen::Vector2d(nan, nan), Eigen::Vector2d(nan, nan),
+            Eigen::Vector2d(nan, nan)};
+  }
 };
 
 /// The columns of a trajectory row that the onboard software knows, as of the autopilot's last
