@@ -226,6 +226,66 @@ TEST(SwitchImageGuard, AMarginOutOfRangeIsNamed) {
   EXPECT_THAT(params.Validate(), ::testing::HasSubstr("switch_image_margin_rad = 0.6"));
 }
 
+// The switching guard's tracking test at 0.02 m/s (switch_max_tracking_error_mps; off by
+// default).
+MissionParams WithTrackingGuard() {
+  MissionParams params;
+  params.switch_max_tracking_error_mps = 0.02;
+  return params;
+}
+
+class SwitchTrackingGuardTest : public MissionTest {
+ protected:
+  SwitchTrackingGuardTest() : MissionTest(WithTrackingGuard()) {}
+};
+
+TEST_F(SwitchTrackingGuardTest, ATargetInViewWaitsWhileTheTrackerIsOffItsCommand) {
+  GoTo(MissionPhase::kAscending);
+  // GIVEN the target well in view (24 degrees off the axis: the paper's rule would switch after
+  // 5 frames), but the tracker 0.05 m/s off its last command, as in the middle of a reversal
+  MissionObservation obs = At(1.0, {0.6, 0.0, -1.2}, 0.0, true);
+  obs.tracking_error_mps = 0.05;
+  for (int k = 0; k < 10; ++k) {
+    obs.t_s = 1.0 + k / 30.0;
+    obs.base->stamp_s = obs.target->stamp_s = obs.t_s;
+    EXPECT_EQ(mission_.Step(obs).phase, MissionPhase::kAscending) << k;
+  }
+  // WHEN the tracker has caught up (0.015 m/s) THEN it switches
+  obs.t_s = 2.0;
+  obs.base->stamp_s = obs.target->stamp_s = obs.t_s;
+  obs.tracking_error_mps = 0.015;
+  EXPECT_EQ(mission_.Step(obs).phase, MissionPhase::kApproaching);
+}
+
+TEST_F(SwitchTrackingGuardTest, ATrackerThatNeverSettlesHoldsTheSwitchOnlyForTheWait) {
+  GoTo(MissionPhase::kAscending);
+  // GIVEN the target in view and the tracker 0.05 m/s off its command at every step, as under
+  // a lock whose command keeps changing
+  MissionObservation obs = At(1.0, {0.6, 0.0, -1.2}, 0.0, true);
+  obs.tracking_error_mps = 0.05;
+  const double wait_s = mission_.params().switch_max_tracking_wait_s;
+  const auto step = [&](double t) {
+    obs.t_s = t;
+    obs.base->stamp_s = obs.target->stamp_s = t;
+    return mission_.Step(obs).phase;
+  };
+  // The other tests allow the switch from the fifth frame on (switch_min_frames)
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(step(1.0 + k / 30.0), MissionPhase::kAscending);
+  const double allowed_s = 1.0 + 4 / 30.0;
+  // THEN it holds until the wait has passed, and switches then
+  EXPECT_EQ(step(allowed_s + wait_s - 0.05), MissionPhase::kAscending);
+  EXPECT_EQ(step(allowed_s + wait_s + 0.01), MissionPhase::kApproaching);
+}
+
+TEST(SwitchTrackingGuard, ABoundOutOfRangeIsNamed) {
+  MissionParams params;
+  params.switch_max_tracking_error_mps = 12.0;
+  EXPECT_THAT(params.Validate(), ::testing::HasSubstr("switch_max_tracking_error_mps = 12"));
+  params.switch_max_tracking_error_mps = 0.02;
+  params.switch_max_tracking_wait_s = -1.0;
+  EXPECT_THAT(params.Validate(), ::testing::HasSubstr("switch_max_tracking_wait_s = -1"));
+}
+
 TEST_F(MissionTest, DetectionAboveTheFocusAltitudeRaisesTheFunnel) {
   GoTo(MissionPhase::kAscending);
   const MissionCommand c = SeeTarget(1.0, {0.6, 0.0, -2.07}, 5);

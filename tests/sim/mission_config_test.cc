@@ -81,6 +81,19 @@ TEST(MissionConfig, BadInputNamesTheKey) {
   EXPECT_THAT(MissionConfigError("mission: [1, 2"), HasSubstr("not valid YAML"));
 }
 
+TEST(MissionConfig, TheSwitchingGuardsTrackingTestIsReadAndChecked) {
+  const MissionScenario off = ParseMissionScenario("sensing: ideal\n", "test.yaml", kConfigsDir);
+  EXPECT_LT(off.autopilot.mission.switch_max_tracking_error_mps, 0.0);  // the paper's rule
+  const MissionScenario on = ParseMissionScenario(
+      "sensing: ideal\nmission: {switch_max_tracking_error_mps: 0.02, "
+      "switch_max_tracking_wait_s: 0.75}\n",
+      "test.yaml", kConfigsDir);
+  EXPECT_EQ(on.autopilot.mission.switch_max_tracking_error_mps, 0.02);
+  EXPECT_EQ(on.autopilot.mission.switch_max_tracking_wait_s, 0.75);
+  EXPECT_THAT(MissionConfigError("mission: {switch_max_tracking_wait_s: 100}"),
+              HasSubstr("switch_max_tracking_wait_s = 100"));
+}
+
 TEST(MissionConfig, AnUnknownFilterOrBackendIsAnErrorWhenTheMissionIsBuilt) {
   MissionScenario s =
       ParseMissionScenario("sensing: ideal\nfilter: {backend: gurobi}", "test.yaml", kConfigsDir);

@@ -56,6 +56,7 @@ void Mission::Reset() {
   target_streak_ = 0;
   target_streak_stamp_s_ = -1.0;
   farthest_m_.reset();
+  switchable_but_tracking_since_s_.reset();
   lost_at_ceiling_since_s_.reset();
   tilt_deviation_rad_.Reset();
   tracking_error_mps_.Reset();

@@ -92,9 +92,13 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
   if (g->target_tracked) {
     // The off-axis angle of the target's origin from Z_D, the camera's axis.
     const Eigen::Vector3d& p_D_T = obs.target->pose.p_D_F;
-    g->target_switchable =
+    const bool in_view =
         std::atan2(p_D_T.head<2>().norm(), p_D_T.z()) <= params_.switch_max_off_axis_rad &&
         TargetWellInsideTheImage(obs);
+    if (!in_view) switchable_but_tracking_since_s_.reset();
+    g->target_switchable = in_view && TrackerSettled(obs);
+  } else {
+    switchable_but_tracking_since_s_.reset();
   }
   // Headway: a new farthest point along the a-priori direction (W's and D's headings agree
   // while ascending), or any point below the ceiling, restarts the stall clock; so does flying
@@ -113,6 +117,17 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
   }
   g->ascent_stalled = farthest_m_.has_value() && AtCeiling() &&
                       obs.t_s - farthest_since_s_ >= params_.ascent_stall_time_s;
+}
+
+bool Mission::TrackerSettled(const MissionObservation& obs) {
+  // The tracking test may hold a switch the other tests allow for switch_max_tracking_wait_s:
+  // a lock that keeps the command changing must not keep the drone from its target.
+  if (params_.switch_max_tracking_error_mps < 0.0 ||
+      obs.tracking_error_mps <= params_.switch_max_tracking_error_mps) {
+    return true;
+  }
+  if (!switchable_but_tracking_since_s_) switchable_but_tracking_since_s_ = obs.t_s;
+  return obs.t_s - *switchable_but_tracking_since_s_ >= params_.switch_max_tracking_wait_s;
 }
 
 bool Mission::TargetWellInsideTheImage(const MissionObservation& obs) {

@@ -33,6 +33,8 @@ std::string ValidateNumbers(const MissionParams& p) {
       .InRange("switch_min_frames", p.switch_min_frames, 1, 1000)
       .InRange("switch_max_off_axis_rad", p.switch_max_off_axis_rad, 0.0, 1.5707)
       .InRange("switch_image_margin_rad", p.switch_image_margin_rad, -1.0, 0.5)
+      .InRange("switch_max_tracking_error_mps", p.switch_max_tracking_error_mps, -1.0, 10.0)
+      .InRange("switch_max_tracking_wait_s", p.switch_max_tracking_wait_s, 0.0, 60.0)
       .InRange("ascent_stall_distance_m", p.ascent_stall_distance_m, 0.0, 100.0)
       .InRange("ascent_stall_time_s", p.ascent_stall_time_s, 0.0, 600.0)
       .InRange("focus_altitude_m", p.focus_altitude_m, p.landing_altitude_m, 100.0)

@@ -34,6 +34,8 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.Integer("switch_min_frames", &p->switch_min_frames);
   f.Degrees("switch_max_off_axis_deg", &p->switch_max_off_axis_rad, 0.0, 89.9);
   f.Degrees("switch_image_margin_deg", &p->switch_image_margin_rad, -1.0, 28.0);
+  f.Number("switch_max_tracking_error_mps", &p->switch_max_tracking_error_mps);
+  f.Number("switch_max_tracking_wait_s", &p->switch_max_tracking_wait_s);
   f.Number("ascent_stall_distance_m", &p->ascent_stall_distance_m);
   f.Number("ascent_stall_time_s", &p->ascent_stall_time_s);
   f.Number("focus_altitude_m", &p->focus_altitude_m);

@@ -143,6 +143,8 @@ class Mission {
   void EvaluateAscentGuards(const MissionObservation& observation, MissionGuardValues* g);
   /// Every corner of the target's marker switch_image_margin_rad inside each image edge.
   bool TargetWellInsideTheImage(const MissionObservation& observation);
+  // The switching guard's tracking test (switch_max_tracking_error_mps), with its time limit.
+  bool TrackerSettled(const MissionObservation& observation);
   void Enter(const PhaseTransition& next, const MissionObservation& observation);
   void Command(const MissionObservation& observation);
   void CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
@@ -199,6 +201,8 @@ class Mission {
   double target_streak_stamp_s_ = -1.0;
   std::optional<double> farthest_m_;
   double farthest_since_s_ = 0.0;
+  // Since when the target has passed every switching test but the tracker's.
+  std::optional<double> switchable_but_tracking_since_s_;
   // Without a pose to fly on at the ceiling since.
   std::optional<double> lost_at_ceiling_since_s_;
   // Touchdown: the descent starts once centred; the land detector fires after the descent was

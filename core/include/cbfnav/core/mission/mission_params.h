@@ -57,6 +57,12 @@ struct MissionParams {
   /// Negative (the default): no image test, the cone alone (the paper's rule). 6 degrees changed
   /// nothing measurable on the nominal campaign (docs/rect_fov.md), so it stays off.
   double switch_image_margin_rad = -1.0;
+  /// ... and the velocity tracker within this of its last command, m/s (the drone not in the
+  /// middle of a reversal, whose tilt swing would take the target out of the image;
+  /// docs/rect_fov.md, "The approach's start"). Negative: no such test.
+  double switch_max_tracking_error_mps = -1.0;
+  /// ... for at most this long, s, after the other tests first allowed the switch.
+  double switch_max_tracking_wait_s = 0.5;
   /// The ascent has stalled when, at the ceiling, the drone has got no farther from the base
   /// along the a-priori direction by this much, m, ...
   double ascent_stall_distance_m = 0.1;
