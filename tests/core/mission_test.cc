@@ -544,15 +544,53 @@ TEST_F(MissionTest, TheCeilingBoundsTheFilteredClimbToo) {
   EXPECT_LE(c.u.x(), 0.1);
 }
 
-TEST_F(MissionTest, TakeOffClimbsBlindOnlyUpToTheCeiling) {
-  // GIVEN no base seen yet, the IMU says the drone has climbed to the ceiling
+TEST_F(MissionTest, ATakeOffThatNeverSeesTheBaseClimbsOnlyToTheBlindCeilingThenDescends) {
+  const MissionParams& p = mission_.params();
+  // GIVEN no base seen yet, the IMU's climb halfway to blind_takeoff_ceiling_m (1 m)
   MissionObservation obs;
   obs.t_s = 0.0;
-  obs.climb_m = mission_.params().max_altitude_m;
-  // THEN the blind climb stops there
+  obs.climb_m = 0.5 * p.blind_takeoff_ceiling_m;
+  // THEN it climbs blind at the box's limit
+  EXPECT_EQ(mission_.Step(obs).u, Eigen::Vector3d(0.0, 0.0, -p.v_max_mps.z()));
+  // WHEN the climb nears the blind ceiling (within v_max_z / (2 ceiling_gain) = 5 cm)
+  obs.t_s = 1.0;
+  obs.climb_m = p.blind_takeoff_ceiling_m - 0.03;
   const MissionCommand& c = mission_.Step(obs);
+  // THEN, still without the base, the failsafe descends in place
+  EXPECT_EQ(c.phase, MissionPhase::kFailsafe);
+  EXPECT_TRUE(mission_.failsafe_engaged());
+  EXPECT_EQ(c.u, Eigen::Vector3d(0.0, 0.0, p.touchdown_speed_mps));
+}
+
+TEST_F(MissionTest, ABaseSeenOnceLiftsTheBlindCeiling) {
+  const MissionParams& p = mission_.params();
+  // GIVEN the base seen once, 0.4 m below, then lost (its track ages and its uncertainty grows)
+  MissionObservation obs = At(0.0, {0.0, 0.0, -0.4});
+  mission_.Step(obs);
+  obs.base->position_sigma_m = 2.0 * p.max_position_sigma_m;
+  // WHEN the propagated pose says 1.5 m, above the blind ceiling
+  obs.t_s = 1.0;
+  obs.base->pose.p_D_F = Eigen::Vector3d(0.0, 0.0, 1.5);
+  const MissionCommand& c = mission_.Step(obs);
+  // THEN it still climbs (toward max_altitude_m) to find the base again
+  EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
+  EXPECT_LT(c.u.z(), 0.0);
+}
+
+TEST(BlindTakeOff, WithoutTheBlindCeilingTheTakeOffClimbsBlindToTheCeiling) {
+  // GIVEN blind_takeoff_ceiling_m off (negative), no base seen yet, and the IMU's climb at
+  // max_altitude_m
+  MissionParams params;
+  params.blind_takeoff_ceiling_m = -1.0;
+  Mission mission(params, MakeSafetyFilter("cbf_qp"));
+  MissionObservation obs;
+  obs.climb_m = params.max_altitude_m;
+  // THEN the blind climb stops there, still taking off
+  const MissionCommand& c = mission.Step(obs);
   EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
   EXPECT_EQ(c.u, Eigen::Vector3d::Zero());
+  params.blind_takeoff_ceiling_m = -2.0;
+  EXPECT_THAT(params.Validate(), ::testing::HasSubstr("blind_takeoff_ceiling_m = -2"));
 }
 
 // Ascending at the ceiling on the cone's edge, the drone never gets farther: after

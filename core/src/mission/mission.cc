@@ -65,6 +65,7 @@ void Mission::Reset() {
   contact_since_s_.reset();
   outside_funnel_since_s_.reset();
   altitude_m_ = 0.0;
+  base_seen_ = false;
 }
 
 void Mission::Enter(const PhaseTransition& next, const MissionObservation& obs) {
@@ -113,6 +114,7 @@ void Mission::Enter(const PhaseTransition& next, const MissionObservation& obs) 
 
 const MissionCommand& Mission::Step(const MissionObservation& obs) {
   try {
+    base_seen_ = base_seen_ || (obs.base.has_value() && obs.base->pose.valid);
     altitude_m_ = FlownAltitude(obs);
     TrackMargins(obs);
     const MissionGuardValues guards = EvaluateGuards(obs);

@@ -29,8 +29,17 @@ const std::optional<StampedFramePose>& Mission::FlownFrame(const MissionObservat
                                                                                  : Site(obs);
 }
 
+bool Mission::BlindTakeOff() const {
+  return phase_ == MissionPhase::kTakeOff && !base_seen_ && params_.blind_takeoff_ceiling_m >= 0.0;
+}
+
+double Mission::Ceiling() const {
+  return BlindTakeOff() ? std::min(params_.max_altitude_m, params_.blind_takeoff_ceiling_m)
+                        : params_.max_altitude_m;
+}
+
 double Mission::MaxClimbSpeed(double altitude_m) const {
-  const double room_m = params_.max_altitude_m - altitude_m;
+  const double room_m = Ceiling() - altitude_m;
   return std::clamp(params_.ceiling_gain_per_s * room_m, 0.0, params_.v_max_mps.z());
 }
 
@@ -71,6 +80,7 @@ MissionGuardValues Mission::EvaluateGuards(const MissionObservation& obs) {
   }
   g.lost_at_ceiling = lost_at_ceiling_since_s_.has_value() &&
                       obs.t_s - *lost_at_ceiling_since_s_ >= params_.failsafe_after_s;
+  g.blind_takeoff_topped = BlindTakeOff() && AtCeiling();
   g.thrust_ramp_done =
       contact_since_s_.has_value() && obs.t_s - *contact_since_s_ >= params_.thrust_ramp_s;
   return g;

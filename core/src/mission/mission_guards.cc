@@ -10,7 +10,7 @@ PhaseTransition NextPhase(MissionPhase phase, LandingSite site, const MissionGua
       if (g.base_fresh && g.altitude_over_base_m >= g.takeoff_altitude_m) {
         return {MissionPhase::kAscending, site};
       }
-      return g.lost_at_ceiling ? failsafe : stay;
+      return g.lost_at_ceiling || g.blind_takeoff_topped ? failsafe : stay;
     case MissionPhase::kAscending:
       // Proximity assumption: the target comes into view while the base is tracked. A target at
       // the edge of the view waits until flying on brings it inward, unless the ascent can get

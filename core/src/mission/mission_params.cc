@@ -28,6 +28,7 @@ std::string ValidateNumbers(const MissionParams& p) {
       .Positive("v_max_mps", p.v_max_mps)
       .InRange("takeoff_altitude_m", p.takeoff_altitude_m, 0.05, 100.0)
       .InRange("max_altitude_m", p.max_altitude_m, p.takeoff_altitude_m, 1000.0)
+      .InRange("blind_takeoff_ceiling_m", p.blind_takeoff_ceiling_m, -1.0, 1000.0)
       .InRange("ceiling_gain_per_s", p.ceiling_gain_per_s, 0.01, 100.0)
       .InRange("alpha_v", p.alpha_v, 0.0, 1e3)
       .InRange("switch_min_frames", p.switch_min_frames, 1, 1000)

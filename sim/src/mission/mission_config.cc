@@ -26,6 +26,7 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.Parameters("descending_barrier_params", &p->descending_barrier_params);
   f.Number("takeoff_altitude_m", &p->takeoff_altitude_m);
   f.Number("max_altitude_m", &p->max_altitude_m);
+  f.Number("blind_takeoff_ceiling_m", &p->blind_takeoff_ceiling_m);
   f.Number("ceiling_gain_per_s", &p->ceiling_gain_per_s);
   f.Vector("u_D_apriori_mps", p->u_D_apriori);
   f.Vector("p_D_C_m", p->vcbf.p_D_C);

@@ -136,6 +136,10 @@ class Mission {
 
   /// The fastest climb the ceiling allows at `altitude_m`, m/s (>= 0).
   double MaxClimbSpeed(double altitude_m) const;
+  // Taking off without ever having seen the base (blind_takeoff_ceiling_m applies).
+  bool BlindTakeOff() const;
+  // The ceiling this step: max_altitude_m, or lower while taking off blind.
+  double Ceiling() const;
 
  private:
   MissionGuardValues EvaluateGuards(const MissionObservation& observation);
@@ -193,6 +197,7 @@ class Mission {
   std::vector<PhaseSwitch> switches_;
   int switches_dropped_ = 0;
   double altitude_m_ = 0.0;  // this step's FlownAltitude
+  bool base_seen_ = false;   // the navigator has placed the base at least once
   VelocityFrame failsafe_frame_ = VelocityFrame::kBase;
   bool failsafe_engaged_ = false;
   // Ascending: the target's consecutive frames, and the farthest the drone got from the base

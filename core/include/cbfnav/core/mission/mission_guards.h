@@ -35,6 +35,8 @@ struct MissionGuardValues {
   /// Any phase that flies on a frame: no pose of it to fly on, and at the ceiling, for
   /// failsafe_after_s (climbing to reacquire is over).
   bool lost_at_ceiling = false;
+  /// Taking off without ever having seen the base, at blind_takeoff_ceiling_m.
+  bool blind_takeoff_topped = false;
   bool thrust_ramp_done = false;    ///< touchdown or failsafe: the thrust has reached zero
 };
 

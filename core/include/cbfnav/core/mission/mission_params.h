@@ -22,6 +22,12 @@ struct MissionParams {
   /// and ascending, the landing site after), estimated from its IMU-propagated pose, or from the
   /// IMU's dead-reckoned climb before the base is first seen.
   double max_altitude_m = 2.5;
+  /// Before the base is first seen, the take-off climbs blind (on the IMU's dead-reckoned climb)
+  /// only this high, m, and at it, still without the base, begins the failsafe descent: a
+  /// navigator without a fix drifts (docs/navigation.md), and climbing on it into the wind loses
+  /// the vehicle (docs/montecarlo.md, the camera's take-off failures). Negative: up to
+  /// max_altitude_m, then failsafe_after_s, as in the other phases.
+  double blind_takeoff_ceiling_m = 1.0;
   /// Near the ceiling the climb speed is at most this gain times the distance to it, 1/s: the
   /// admissible box's climb bound shrinks to zero at the ceiling (the box is the vehicle's limit,
   /// so every filtered phase and every reacquisition climb keeps it).
