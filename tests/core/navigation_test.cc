@@ -294,5 +294,37 @@ TEST(InertialFilter, DriftsWithoutFixesAsItsCovarianceSays) {
   EXPECT_LT(ratio, 1.1);
 }
 
+// A drone hovering at its boot height whose accelerometer reads 0.05 m/s^2 more than the
+// filter knows along z, without marker fixes for 20 s: with the barometer, and without.
+struct BlindHover {
+  double velocity_error_mps, height_error_m, bias_z;
+};
+
+BlindHover HoverBlind(bool barometer) {
+  InertialFilter filter;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  constexpr double kUnknownBias = 0.05;  // m/s^2, in D's z
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d f(0.0, 0.0, -kGravity_mps2 + kUnknownBias);
+    filter.Predict(f, Eigen::Matrix3d::Identity(), 0.001);
+    if (barometer && k % 20 == 0) filter.UpdateBarometer(0.1 * normal(rng), 0.1);  // 50 Hz
+  }
+  return {filter.v_N().norm(), std::abs(filter.height_m()), filter.accel_bias_D().z()};
+}
+
+TEST(InertialFilter, TheBarometerHoldsTheVerticalWithoutFixes) {
+  // Without it the unknown bias integrates: f_z = -g + 0.05 reads as 0.05 m/s^2 downward
+  // (z-down), which over 20 s is 1.0 m/s and 0.5 * 0.05 * 20^2 = 10 m of height.
+  const BlindHover blind = HoverBlind(false);
+  EXPECT_NEAR(blind.velocity_error_mps, 1.0, 0.01);
+  EXPECT_NEAR(blind.height_error_m, 10.0, 0.1);
+  // With it the filter learns the bias and holds the velocity and the height
+  const BlindHover held = HoverBlind(true);
+  EXPECT_LT(held.velocity_error_mps, 0.05);
+  EXPECT_LT(held.height_error_m, 0.2);
+  EXPECT_NEAR(held.bias_z, 0.05, 0.01);
+}
+
 }  // namespace
 }  // namespace cbfnav::core

@@ -94,6 +94,30 @@ TEST(MissionConfig, TheSwitchingGuardsTrackingTestIsReadAndChecked) {
               HasSubstr("switch_max_tracking_wait_s = 100"));
 }
 
+TEST(MissionConfig, TheBarometerIsReadAndChecked) {
+  const auto imu = [](const std::string& yaml) {
+    return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir).sim.imu;
+  };
+  EXPECT_FALSE(imu("").barometer.enabled);  // off unless asked for
+  const ImuParams on = imu(
+      "imu: {barometer: {enabled: true, rate_hz: 25, noise_m: 0.2, "
+      "bias_random_walk_m_per_sqrt_s: 0.02}}\nnavigation: {filter: "
+      "{baro_bias_random_walk_m_per_sqrt_s: 0.03}}\n");
+  EXPECT_TRUE(on.barometer.enabled);
+  EXPECT_EQ(on.barometer.rate_hz, 25.0);
+  EXPECT_EQ(on.barometer.noise_m, 0.2);
+  EXPECT_EQ(on.barometer.bias_random_walk, 0.02);
+  EXPECT_EQ(ParseMissionScenario("sensing: ideal\nnavigation: {filter: "
+                                 "{baro_bias_random_walk_m_per_sqrt_s: 0.03}}\n",
+                                 "test.yaml", kConfigsDir)
+                .autopilot.navigation.filter.baro_bias_random_walk,
+            0.03);
+  EXPECT_THAT(MissionConfigError("imu: {barometer: {noise_m: -1}}"),
+              HasSubstr("barometer.noise_m = -1"));
+  EXPECT_THAT(MissionConfigError("imu: {barometer: {altitude: 3}}"),
+              HasSubstr("imu.barometer.altitude: unknown key"));
+}
+
 TEST(MissionConfig, AnUnknownFilterOrBackendIsAnErrorWhenTheMissionIsBuilt) {
   MissionScenario s =
       ParseMissionScenario("sensing: ideal\nfilter: {backend: gurobi}", "test.yaml", kConfigsDir);

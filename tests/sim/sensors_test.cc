@@ -4,6 +4,7 @@
 #include <numbers>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "cbfnav/sim/sensors/ideal_pose_sensor.h"
@@ -230,6 +231,50 @@ TEST(ImuSensor, TheIdealVelocityModelAddsTheVelocityInN) {
   EXPECT_NEAR(sigma.z(), 0.01, 0.0005);
   // The MEMS model has no velocity to give
   EXPECT_FALSE(ImuSensor().Poll(0.0, rest.plant())->v_N.has_value());
+}
+
+TEST(ImuSensor, TheBarometerReadsTheHeightAboveBootAtItsRateWithItsNoise) {
+  // GIVEN the barometer on (50 Hz, 0.1 m), without its drift, the drone resting on the ground
+  ImuParams p;
+  p.barometer.enabled = true;
+  p.barometer.bias_random_walk = 0.0;
+  ImuSensor imu(p);
+  RestingPlant rest(0.2);
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int k = 0; k < 20000; ++k) {  // 20 s at 1 kHz: 1000 barometer samples
+    const auto m = imu.Poll(k * 0.001, rest.plant());
+    ASSERT_TRUE(m);
+    if (!m->baro_altitude_m) continue;
+    sum += *m->baro_altitude_m;
+    sum2 += *m->baro_altitude_m * *m->baro_altitude_m;
+    EXPECT_EQ(m->baro_sigma_m, 0.1);
+    ++n;
+  }
+  // THEN it reads 0 (the boot height) within 4 standard errors (0.1 / sqrt(1000) = 0.003 m),
+  // with the configured spread
+  EXPECT_EQ(n, 1000);
+  EXPECT_LT(std::abs(sum / n), 0.013);
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.1, 0.006);
+}
+
+TEST(ImuSensor, TurningTheBarometerOnLeavesTheImuSamplesAsTheyWere) {
+  // Its noise has a generator of its own: a run with the barometer flies the same IMU.
+  ImuParams with = ImuParams{};
+  with.barometer.enabled = true;
+  ImuSensor imu(ImuParams{}), imu_baro(with);
+  RestingPlant rest(0.1);
+  for (int k = 0; k < 3000; ++k) {
+    const auto a = imu.Poll(k * 0.001, rest.plant());
+    const auto b = imu_baro.Poll(k * 0.001, rest.plant());
+    ASSERT_TRUE(a && b);
+    ASSERT_EQ(a->specific_force_D, b->specific_force_D) << k;
+    ASSERT_EQ(a->omega_D, b->omega_D) << k;
+    ASSERT_EQ(a->q_N_D.coeffs(), b->q_N_D.coeffs()) << k;
+    EXPECT_FALSE(a->baro_altitude_m.has_value());
+  }
+  with.barometer.rate_hz = 0.0;
+  EXPECT_THAT(with.Validate(), ::testing::HasSubstr("barometer.rate_hz = 0"));
 }
 
 }  // namespace

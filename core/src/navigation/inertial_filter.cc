@@ -16,6 +16,7 @@ std::string InertialFilterParams::Validate() const {
       .InRange("accel_noise_density", accel_noise_density, 1e-6, 10.0)
       .InRange("accel_bias_random_walk", accel_bias_random_walk, 0.0, 10.0)
       .InRange("heading_random_walk", heading_random_walk, 0.0, 1.0)
+      .InRange("baro_bias_random_walk", baro_bias_random_walk, 0.0, 10.0)
       .InRange("initial_velocity_sigma_mps", initial_velocity_sigma_mps, 1e-6, 100.0)
       .InRange("initial_accel_bias_sigma", initial_accel_bias_sigma, 1e-6, 100.0)
       .message();
@@ -46,6 +47,7 @@ void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& 
   const Eigen::Vector3d v1 = v0 + a_N * dt_s;
   x_.segment<3>(kVelocity) = v1;
   for (int f = 0; f < kFrames; ++f) x_.segment<3>(FrameIndex(f)) += 0.5 * dt_s * (v0 + v1);
+  x_(kHeight) -= 0.5 * dt_s * (v0.z() + v1.z());
 
   // The covariance, P' = Phi P Phi^T + Q with Phi = I + E, E sparse: d(v)/d(b) = -R_N^D dt,
   // d(y_F)/d(v) = I dt. Rows first (A = Phi P), then columns (A Phi^T); a few hundred flops
@@ -54,9 +56,11 @@ void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& 
   const Eigen::Matrix<double, 3, kStates> P_v = P_.middleRows<3>(kVelocity);
   P_.middleRows<3>(kVelocity) -= R_dt * P_.middleRows<3>(kBias);
   for (int f = 0; f < kFrames; ++f) P_.middleRows<3>(FrameIndex(f)) += dt_s * P_v;
+  P_.row(kHeight) -= dt_s * P_v.row(2);
   const Eigen::Matrix<double, kStates, 3> A_v = P_.middleCols<3>(kVelocity);
   P_.middleCols<3>(kVelocity) -= P_.middleCols<3>(kBias) * R_dt.transpose();
   for (int f = 0; f < kFrames; ++f) P_.middleCols<3>(FrameIndex(f)) += dt_s * A_v;
+  P_.col(kHeight) -= dt_s * A_v.col(2);
 
   const double q_v = params_.accel_noise_density * params_.accel_noise_density * dt_s;
   const double q_b = params_.accel_bias_random_walk * params_.accel_bias_random_walk * dt_s;
@@ -64,6 +68,18 @@ void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& 
   P_.block<3, 3>(kVelocity, kVelocity).diagonal().array() += q_v;
   P_.block<3, 3>(kBias, kBias).diagonal().array() += q_b;
   for (int f = 0; f < kFrames; ++f) P_(FrameIndex(f) + 3, FrameIndex(f) + 3) += q_psi;
+  P_(kBaroOffset, kBaroOffset) +=
+      params_.baro_bias_random_walk * params_.baro_bias_random_walk * dt_s;
+}
+
+void InertialFilter::UpdateBarometer(double altitude_m, double sigma_m) {
+  // H picks h + b_h.
+  const Eigen::Matrix<double, kStates, 1> PHt = P_.col(kHeight) + P_.col(kBaroOffset);
+  const double S = PHt(kHeight) + PHt(kBaroOffset) + sigma_m * sigma_m;
+  const Eigen::Matrix<double, kStates, 1> K = PHt / S;
+  x_ += K * (altitude_m - x_(kHeight) - x_(kBaroOffset));
+  P_ -= K * PHt.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
 }
 
 void InertialFilter::UpdateVelocity(const Eigen::Vector3d& v_N, double sigma_mps) {

@@ -17,7 +17,9 @@ int IndexOf(RobotFrame frame) { return frame == RobotFrame::kBase ? 0 : 1; }
 bool IsFinite(const ImuSample& s) {
   return std::isfinite(s.stamp_s) && s.specific_force_D.allFinite() && s.omega_D.allFinite() &&
          s.q_N_D.coeffs().allFinite() && s.q_N_D.norm() > 0.5 &&
-         (!s.v_N.has_value() || (s.v_N->allFinite() && std::isfinite(s.v_N_sigma_mps)));
+         (!s.v_N.has_value() || (s.v_N->allFinite() && std::isfinite(s.v_N_sigma_mps))) &&
+         (!s.baro_altitude_m.has_value() ||
+          (std::isfinite(*s.baro_altitude_m) && std::isfinite(s.baro_sigma_m)));
 }
 
 }  // namespace
@@ -81,6 +83,9 @@ bool RelativeNavigator::AddImu(const ImuSample& imu, bool at_rest) {
     record.s_N = last.s_N + 0.5 * dt * (v0 + filter_.v_N());
   }
   if (imu.v_N.has_value()) filter_.UpdateVelocity(*imu.v_N, std::max(imu.v_N_sigma_mps, 1e-4));
+  if (imu.baro_altitude_m.has_value()) {
+    filter_.UpdateBarometer(*imu.baro_altitude_m, std::max(imu.baro_sigma_m, 1e-3));
+  }
   // Standing still, the feet's micro-motion stays well below a millimetre per second.
   if (at_rest) filter_.UpdateVelocity(Eigen::Vector3d::Zero(), 1e-3);
   newest_ = (newest_ + 1) % kHistory;

@@ -133,6 +133,7 @@ void ReadNavigation(config::YamlFields f, core::RelativeNavigatorParams* p) {
   double heading_rw_deg = k.heading_random_walk / kRadPerDeg;
   filter.Number("heading_random_walk_deg_per_sqrt_s", &heading_rw_deg);
   k.heading_random_walk = heading_rw_deg * kRadPerDeg;
+  filter.Number("baro_bias_random_walk_m_per_sqrt_s", &k.baro_bias_random_walk);
   filter.Number("initial_velocity_sigma_mps", &k.initial_velocity_sigma_mps);
   filter.Number("initial_accel_bias_sigma_mps2", &k.initial_accel_bias_sigma);
   filter.RejectUnknownKeys();

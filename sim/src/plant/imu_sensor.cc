@@ -49,7 +49,16 @@ std::string AttitudeEstimatorParams::Validate() const {
       .message();
 }
 
+std::string BarometerParams::Validate() const {
+  return config::ParamCheck()
+      .InRange("barometer.rate_hz", rate_hz, 0.1, 1000.0)
+      .InRange("barometer.noise_m", noise_m, 0.0, 100.0)
+      .InRange("barometer.bias_random_walk", bias_random_walk, 0.0, 10.0)
+      .message();
+}
+
 std::string ImuParams::Validate() const {
+  if (std::string why = barometer.Validate(); !why.empty()) return why;
   if (std::string why = accel.Validate("accel."); !why.empty()) return why;
   if (std::string why = gyro.Validate("gyro."); !why.empty()) return why;
   if (std::string why = attitude.Validate(); !why.empty()) return why;
@@ -60,7 +69,8 @@ std::string ImuParams::Validate() const {
       .message();
 }
 
-ImuSensor::ImuSensor(const ImuParams& params) : params_(params), clock_(params.rate_hz) {
+ImuSensor::ImuSensor(const ImuParams& params)
+    : params_(params), clock_(params.rate_hz), baro_clock_(params.barometer.rate_hz) {
   if (const std::string why = params.Validate(); !why.empty()) {
     throw std::invalid_argument("ImuParams: " + why);
   }
@@ -70,6 +80,9 @@ ImuSensor::ImuSensor(const ImuParams& params) : params_(params), clock_(params.r
 void ImuSensor::Reset() {
   clock_.Reset();
   noise_.Reset(params_.seed);
+  baro_clock_.Reset();
+  baro_noise_.Reset(params_.seed ^ 0xba50ba50ba50ba50ULL);
+  baro_bias_m_ = 0.0;
   last_t_s_ = 0.0;
   // The run's turn-on errors first, in a fixed order, so each run is reproducible from its seed.
   accel_bias_ = noise_.Draw(params_.accel.turn_on_bias_sigma);
@@ -121,6 +134,7 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
         (q_N_D_true * Eigen::Quaterniond::FromTwoVectors(down_true_D, down_measured_D).conjugate())
             .normalized();
     gyro_bias_estimate_ = gyro_bias_;  // learnt at rest before take-off, as PX4's EKF does
+    boot_altitude_m_ = -truth.p_W_D.z();
     estimator_started_ = true;
   }
   const Eigen::Matrix3d R_D_N = q_N_D_estimate_.conjugate().toRotationMatrix();
@@ -143,6 +157,13 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
   const Eigen::Vector3d rate_D = out.omega_D - gyro_bias_estimate_ + correction;
   q_N_D_estimate_ = (q_N_D_estimate_ * RotationFromVector(rate_D * dt)).normalized();
   out.q_N_D = q_N_D_estimate_;
+  if (params_.barometer.enabled && baro_clock_.Due(t_s)) {
+    const BarometerParams& b = params_.barometer;
+    baro_bias_m_ += baro_noise_.Draw(b.bias_random_walk * std::sqrt(baro_clock_.period_s())).x();
+    out.baro_altitude_m =
+        -truth.p_W_D.z() - boot_altitude_m_ + baro_bias_m_ + baro_noise_.Draw(b.noise_m).x();
+    out.baro_sigma_m = b.noise_m;
+  }
   if (params_.model == ImuModel::kIdealVelocity) {
     out.v_N = R_N_W * truth.v_W + params_.velocity_bias_mps +
               noise_.Draw(params_.velocity_noise_mps);

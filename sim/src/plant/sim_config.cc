@@ -113,6 +113,12 @@ void ReadImu(config::YamlFields f, ImuParams* p) {
   a.Degrees("heading_offset_deg", &p->attitude.heading_offset_rad, -360.0, 360.0);
   a.Degrees("heading_random_walk_deg_per_sqrt_s", &p->attitude.heading_random_walk, 0.0, 5.0);
   a.RejectUnknownKeys();
+  config::YamlFields baro = f.Map("barometer");
+  baro.Bool("enabled", &p->barometer.enabled);
+  baro.Number("rate_hz", &p->barometer.rate_hz);
+  baro.Number("noise_m", &p->barometer.noise_m);
+  baro.Number("bias_random_walk_m_per_sqrt_s", &p->barometer.bias_random_walk);
+  baro.RejectUnknownKeys();
   f.Vector("velocity_noise_mps", p->velocity_noise_mps);
   f.Vector("velocity_bias_mps", p->velocity_bias_mps);
   f.Seed("seed", &p->seed);

@@ -24,6 +24,10 @@ struct ImuSample {
   /// a flight controller's velocity estimate), m/s, with its per-axis standard deviation.
   std::optional<Eigen::Vector3d> v_N;
   double v_N_sigma_mps = 0.01;
+  /// The barometer's altitude above the boot point, up positive, m, when a sample is due (PX4:
+  /// HIGHRES_IMU.pressure_alt less its boot reading), with its standard deviation.
+  std::optional<double> baro_altitude_m;
+  double baro_sigma_m = 0.1;
 };
 
 }  // namespace cbfnav::core

@@ -17,6 +17,9 @@ struct InertialFilterParams {
   /// Random walk of each robot frame's heading against N (the flight controller's heading drift),
   /// rad/sqrt(s).
   double heading_random_walk = 1e-3;
+  /// Random walk of the barometer's reading against the truth, m/sqrt(s) (its states are
+  /// updated only when barometer samples come).
+  double baro_bias_random_walk = 0.01;
   double initial_velocity_sigma_mps = 0.1;   ///< at the first IMU sample
   double initial_accel_bias_sigma = 0.05;    ///< m/s^2, per axis
 
@@ -24,16 +27,19 @@ struct InertialFilterParams {
 };
 
 /// The error-state Kalman filter of the relative navigation. Its state is
-///   x = [v (3), b (3), y_W (3), psi_W, y_T (3), psi_T]
+///   x = [v (3), b (3), y_W (3), psi_W, y_T (3), psi_T, h, b_h]
 /// with v the drone's velocity in N, b the accelerometer bias in D, y_F = p_N^D - p_N^F the drone
-/// relative to robot frame F's origin in N's axes, and psi_F the heading of R_F^N. With the
-/// specific force f_D and the flight controller's attitude R_N^D it propagates as
+/// relative to robot frame F's origin in N's axes, psi_F the heading of R_F^N, h the drone's
+/// height above its boot point and b_h the barometer's offset from it. With the specific force
+/// f_D and the flight controller's attitude R_N^D it propagates as
 ///   v' = R_N^D (f_D - b) + g_N,   y_F' = v,   b' = w_b,   psi_F' = w_psi,
-/// and a marker pose of F measures y_F = -R_N^D p_D^F and psi_F directly: the model is linear
+///   h' = -v_z (z-down),   b_h' = w_h,
+/// a marker pose of F measures y_F = -R_N^D p_D^F and psi_F, and the barometer h + b_h, all
+/// directly: the model is linear
 /// once R_N^D is given, and the filter is a linear Kalman filter on it. Fixed-size, no allocation.
 class InertialFilter {
  public:
-  static constexpr int kStates = 14;
+  static constexpr int kStates = 16;
   static constexpr int kFrames = 2;  ///< 0: the base W, 1: the target T
   using State = Eigen::Matrix<double, kStates, 1>;
   using Covariance = Eigen::Matrix<double, kStates, kStates>;
@@ -49,6 +55,10 @@ class InertialFilter {
 
   /// Fuses a velocity measurement in N with per-axis standard deviation sigma_mps.
   void UpdateVelocity(const Eigen::Vector3d& v_N, double sigma_mps);
+
+  /// Fuses a barometer reading of the height above the boot point, m, with standard deviation
+  /// sigma_m.
+  void UpdateBarometer(double altitude_m, double sigma_m);
 
   /// Starts frame `f` at y_F = y_N, psi_F = psi with the measurement's uncertainty and no
   /// correlation with the rest (its first sighting, or a restart of its track).
@@ -66,6 +76,8 @@ class InertialFilter {
 
   Eigen::Vector3d v_N() const { return x_.segment<3>(kVelocity); }
   Eigen::Vector3d accel_bias_D() const { return x_.segment<3>(kBias); }
+  double height_m() const { return x_(kHeight); }
+  double height_variance() const { return P_(kHeight, kHeight); }
   Eigen::Vector3d y_N(int f) const { return x_.segment<3>(FrameIndex(f)); }
   double heading_rad(int f) const { return x_(FrameIndex(f) + 3); }
   Eigen::Matrix3d velocity_covariance() const {
@@ -82,6 +94,8 @@ class InertialFilter {
  private:
   static constexpr int kVelocity = 0;
   static constexpr int kBias = 3;
+  static constexpr int kHeight = 14;
+  static constexpr int kBaroOffset = 15;
   static constexpr int FrameIndex(int f) { return 6 + 4 * f; }
 
   InertialFilterParams params_;

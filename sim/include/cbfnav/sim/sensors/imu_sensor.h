@@ -55,6 +55,22 @@ struct AttitudeEstimatorParams {
   std::string Validate() const;
 };
 
+/// The flight controller's barometer: its pressure altitude above the boot point (PX4:
+/// HIGHRES_IMU.pressure_alt, less the boot reading), up positive. Off by default
+/// (docs/navigation.md, "The barometer"). Its noise comes from its own generator, so turning it
+/// on leaves the IMU's samples as they were.
+struct BarometerParams {
+  bool enabled = false;
+  double rate_hz = 50.0;
+  /// White noise per sample, m: the MS5611's 0.012 mbar RMS at its highest oversampling.
+  double noise_m = 0.1;
+  /// Random walk of the reading against the truth, m/sqrt(s): the weather and the sensor's
+  /// temperature drift over a flight.
+  double bias_random_walk = 0.01;
+
+  std::string Validate() const;
+};
+
 struct ImuParams {
   ImuModel model = ImuModel::kMems;
   double rate_hz = 1000.0;
@@ -74,6 +90,7 @@ struct ImuParams {
   /// kIdealVelocity: the velocity measurement's noise and bias in N, m/s.
   Eigen::Vector3d velocity_noise_mps{0.01, 0.01, 0.01};
   Eigen::Vector3d velocity_bias_mps = Eigen::Vector3d::Zero();
+  BarometerParams barometer;
   std::uint64_t seed = 2;
 
   std::string Validate() const;
@@ -115,6 +132,10 @@ class ImuSensor {
   Eigen::Quaterniond q_N_D_estimate_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d gyro_bias_estimate_ = Eigen::Vector3d::Zero();
   bool estimator_started_ = false;
+  SampleClock baro_clock_;
+  SensorNoise baro_noise_;
+  double baro_bias_m_ = 0.0;
+  double boot_altitude_m_ = 0.0;
 };
 
 }  // namespace cbfnav::sim
