@@ -18,6 +18,11 @@ bool FliesOnAFrame(MissionPhase phase) {
          phase == MissionPhase::kApproaching || phase == MissionPhase::kLanding;
 }
 
+// The angle of p_D from Z_D, the camera's axis.
+double OffAxisAngle(const Eigen::Vector3d& p_D) {
+  return std::atan2(p_D.head<2>().norm(), p_D.z());
+}
+
 }  // namespace
 
 const std::optional<StampedFramePose>& Mission::Site(const MissionObservation& obs) const {
@@ -99,17 +104,13 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
     target_streak_stamp_s_ = obs.target->stamp_s;
   }
   g->target_tracked = target_streak_ >= params_.switch_min_frames;
-  if (g->target_tracked) {
-    // The off-axis angle of the target's origin from Z_D, the camera's axis.
-    const Eigen::Vector3d& p_D_T = obs.target->pose.p_D_F;
-    const bool in_view =
-        std::atan2(p_D_T.head<2>().norm(), p_D_T.z()) <= params_.switch_max_off_axis_rad &&
-        TargetWellInsideTheImage(obs);
-    if (!in_view) switchable_but_tracking_since_s_.reset();
-    g->target_switchable = in_view && TrackerSettled(obs);
-  } else {
-    switchable_but_tracking_since_s_.reset();
-  }
+  // In view: the target's origin near Z_D, the camera's axis, and its marker inside the image.
+  const bool in_view =
+      g->target_tracked &&
+      OffAxisAngle(obs.target->pose.p_D_F) <= params_.switch_max_off_axis_rad &&
+      TargetWellInsideTheImage(obs);
+  if (!in_view) switchable_but_tracking_since_s_.reset();
+  g->target_switchable = in_view && TrackerSettled(obs);
   // Headway: a new farthest point along the a-priori direction (W's and D's headings agree
   // while ascending), or any point below the ceiling, restarts the stall clock; so does flying
   // without the base's pose (holding then is no sign of the lock's limit).

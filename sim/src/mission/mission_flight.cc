@@ -282,8 +282,9 @@ void MissionFlight::RecordPositionStep(const core::AutopilotOutput& out) {
   if (command.pose_loss != core::PoseLossResponse::kNone) {
     result_->pose_lost_s[std::string(phase)] += period_s;
   }
-  RecordMarkersOut(visibility_, BodyPose(truth), command.phase, period_s, result_);
-  row.protected_corners_px = ProtectedCornersPx(visibility_, BodyPose(truth), command.phase);
+  const Eigen::Isometry3d T_W_D = BodyPose(truth);
+  RecordMarkersOut(visibility_, T_W_D, command.phase, period_s, result_);
+  row.protected_corners_px = ProtectedCornersPx(visibility_, T_W_D, command.phase);
   if (command.phase == MissionPhase::kTakeOff || command.phase == MissionPhase::kAscending) {
     KeepMin(&result_->min_h_v, phase, row.h_v_true);
   }

@@ -77,7 +77,6 @@ class InertialFilter {
   Eigen::Vector3d v_N() const { return x_.segment<3>(kVelocity); }
   Eigen::Vector3d accel_bias_D() const { return x_.segment<3>(kBias); }
   double height_m() const { return x_(kHeight); }
-  double height_variance() const { return P_(kHeight, kHeight); }
   Eigen::Vector3d y_N(int f) const { return x_.segment<3>(FrameIndex(f)); }
   double heading_rad(int f) const { return x_(FrameIndex(f) + 3); }
   Eigen::Matrix3d velocity_covariance() const {
