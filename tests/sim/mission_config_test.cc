@@ -94,6 +94,24 @@ TEST(MissionConfig, TheSwitchingGuardsTrackingTestIsReadAndChecked) {
               HasSubstr("switch_max_tracking_wait_s = 100"));
 }
 
+TEST(MissionConfig, TheLevelSwitchAndTheTiltPredictionAreReadAndChecked) {
+  const MissionScenario off = ParseMissionScenario("sensing: ideal\n", "test.yaml", kConfigsDir);
+  EXPECT_FALSE(off.autopilot.mission.switch_off_axis_level);  // the paper's rule
+  EXPECT_FALSE(off.autopilot.mission.tilt_prediction.enabled);
+  const MissionScenario on = ParseMissionScenario(
+      "sensing: ideal\nmission: {switch_off_axis_level: true, "
+      "tilt_prediction: {enabled: true, margin_deg: 3}}\n",
+      "test.yaml", kConfigsDir);
+  EXPECT_TRUE(on.autopilot.mission.switch_off_axis_level);
+  EXPECT_TRUE(on.autopilot.mission.tilt_prediction.enabled);
+  EXPECT_NEAR(on.autopilot.mission.tilt_prediction.margin_rad, 3.0 * std::numbers::pi / 180.0,
+              1e-12);
+  EXPECT_THAT(MissionConfigError("mission: {tilt_prediction: {margin_deg: 40}}"),
+              HasSubstr("margin_deg"));
+  EXPECT_THAT(MissionConfigError("mission: {tilt_prediction: {enable: true}}"),
+              HasSubstr("enable"));
+}
+
 TEST(MissionConfig, TheBarometerIsReadAndChecked) {
   const auto imu = [](const std::string& yaml) {
     return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir).sim.imu;

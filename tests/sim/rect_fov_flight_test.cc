@@ -97,6 +97,23 @@ TEST(RectFovFlight, WithTheTargetsRowsBesideTheDcbfItLands) {
   EXPECT_LE(result.target_markers_out_s.at("landing"), without.target_markers_out_s.at("landing"));
 }
 
+TEST(RectFovFlight, TheLevelSwitchAndTheTiltPredictionKeepTheTargetInViewWhileApproaching) {
+  // Without them the switch takes a target that the braking tilt flatters, and the approach's
+  // first acceleration tilts it out of the real image (docs/rect_fov.md, "The approach's start").
+  const std::string robust_rect_fov =
+      "  ascending_barrier: rect_fov\n  robust_margin: {enabled: true}\n";
+  const MissionResult before = MissionSimulation(Setting1With(robust_rect_fov)).Run();
+  const MissionResult after = MissionSimulation(
+      Setting1With(robust_rect_fov + "  switch_off_axis_level: true\n"
+                                     "  tilt_prediction: {enabled: true}\n"))
+                                  .Run();
+  ExpectLandedFiltering(after, core::MissionPhase::kApproaching);
+  ASSERT_TRUE(before.target_markers_out_s.contains("approaching"));
+  ASSERT_TRUE(after.target_markers_out_s.contains("approaching"));
+  EXPECT_GT(before.target_markers_out_s.at("approaching"), 0.0);
+  EXPECT_EQ(after.target_markers_out_s.at("approaching"), 0.0);
+}
+
 class RectFovSetting1 : public ::testing::TestWithParam<bool> {};
 
 TEST_P(RectFovSetting1, LandsWithTheBaseArrayInViewWhileAscending) {

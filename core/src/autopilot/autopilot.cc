@@ -85,8 +85,13 @@ void Autopilot::PositionStep(double t_s) {
   obs.R_D_Dbar = R_Dbar_D.transpose();
   obs.omega_D = imu_N.omega_D;
   if (started_) {
-    obs.tracking_error_mps =
-        (navigator_.StateIn(output_.frame).v_i - output_.v_des_i).norm();
+    const InertialState last_i = navigator_.StateIn(output_.frame);
+    obs.tracking_error_mps = (last_i.v_i - output_.v_des_i).norm();
+    // The tilt a new command will cause starts from the last force and command.
+    const Eigen::Matrix3d R_Dbar_i = R_Dbar_D * last_i.R_i_D().transpose();
+    obs.tracker_force_Dbar_N = R_Dbar_i * output_.velocity.tau_p_i;
+    obs.last_command_Dbar_mps = R_Dbar_i * output_.v_des_i;
+    obs.tracker_gain_Ns_per_m = flight_.velocity().params().K_v_Ns_per_m;
   }
   mission_command_ = mission_.Step(obs);
 

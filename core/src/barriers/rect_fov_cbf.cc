@@ -63,13 +63,18 @@ void RectFovCbf::EvaluateRows(const Eigen::Vector3d& p_B_F, const BarrierContext
   rows->size = 0;
   for (const Eigen::Vector3d& c_F : corners_F_) {
     // The corner seen from the body's origin and from the camera, in the camera's true axes.
-    const Eigen::Vector3d p_D_k = R_D_B * (p_B_F + context.R_B_F * c_F);
+    const Eigen::Vector3d q_B_k = p_B_F + context.R_B_F * c_F;
+    const Eigen::Vector3d p_D_k = R_D_B * q_B_k;
     const Eigen::Vector3d p_C_k = p_D_k - params_.p_D_C;
     // What the body's rotation does to the corner: p_D^k' = -omega x p_D^k (eq. rect_fov_dot).
     const Eigen::Vector3d turning_D = -omega_D.cross(p_D_k);
     const double range_m = p_D_k.norm();
     for (const Eigen::Vector3d& n_C : normals_C_) {
-      rows->rows[rows->size++] = {n_C.dot(p_C_k), R_B_D * n_C, n_C.dot(turning_D), range_m};
+      // Turning the body by phi (in B) moves the corner to R_D^B (q - phi x q), so h changes by
+      // -(R_B^D n) . (phi x q) = ((R_B^D n) x q) . phi.
+      const Eigen::Vector3d n_B = R_B_D * n_C;
+      rows->rows[rows->size++] = {n_C.dot(p_C_k), n_B, n_C.dot(turning_D), range_m,
+                                  n_B.cross(q_B_k)};
     }
   }
 }

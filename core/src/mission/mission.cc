@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cbfnav/core/barriers/rect_fov_cbf.h"
 #include "cbfnav/core/mission/mission_barriers.h"
 
 namespace cbfnav::core {
@@ -39,6 +40,7 @@ Mission::Mission(const MissionParams& params, std::unique_ptr<SafetyFilter> filt
   takeoff_barrier_ = MakeTakeOffBarrier(params_, *ascending_barrier_);
   descending_fov_ = MakeDescendingFovBarrier(params_);
   switch_image_ = MakeSwitchImageBarrier(params_);
+  tilt_image_ = MakeTiltImageBarrier(params_);
   descending_barrier_ = MakeDescendingBarrier(params_);
   switches_.reserve(kSwitchLogCapacity);
   Reset();
@@ -185,6 +187,15 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
   request.u_lo.z() = -max_climb_mps;
   request.u_hi = params_.v_max_mps;
   filter_->Filter(request, &command_.filter);
+  // The tilt-predicted rows are a prediction, not a barrier: when they and the barrier's rows
+  // cannot all hold in the box, the filter would hold, and stopping is itself a change of
+  // command that tilts the drone. So the step is filtered again without them.
+  if (predicted_rows_ > 0 && command_.filter.status == FilterStatus::kFilterFailed &&
+      command_.filter.qp_status == solvers::QpStatus::kInfeasible) {
+    request.extra_rows.truncate(request.extra_rows.size() - predicted_rows_);
+    filter_->Filter(request, &command_.filter);
+    command_.predicted_rows_dropped = true;
+  }
   command_.u = command_.filter.u;
 }
 
@@ -197,6 +208,8 @@ void Mission::Command(const MissionObservation& obs) {
   command_.h_v.reset();
   command_.h_d.reset();
   extra_rows_.clear();
+  predicted_rows_ = 0;
+  command_.predicted_rows_dropped = false;
   const Eigen::Vector3d& K = params_.K_nominal;
 
   switch (phase_) {
@@ -248,6 +261,12 @@ void Mission::Command(const MissionObservation& obs) {
       if (descending_fov_ != nullptr && site_ == LandingSite::kTarget && site_known) {
         AddTargetFovRows(obs, site->pose);
       }
+      // Only while approaching: low in the funnel the marker is wide in the image, and rows
+      // that hold its corners against every gust's tilt starve the DCBF (docs/rect_fov.md).
+      if (tilt_image_ != nullptr && phase_ == MissionPhase::kApproaching &&
+          site_ == LandingSite::kTarget && site_known) {
+        AddTiltPredictedRows(obs, site->pose);
+      }
       CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, BarrierContext{},
                      params_.alpha_d, 0.0,
                      params_.robust_margin.descending ? DisturbanceBound(obs.t_s) : 0.0);
@@ -292,6 +311,39 @@ void Mission::AddTargetFovRows(const MissionObservation& obs, const FramePose& t
   for (int i = 0; i < fov_rows_.size; ++i) {
     extra_rows_.push_back(RobustCbfRow(fov_rows_.rows[i], descending_fov_->kinematics_sign(),
                                        params_.alpha_d, m, delta));
+  }
+}
+
+void Mission::AddTiltPredictedRows(const MissionObservation& obs,
+                                   const FramePose& target_in_Dbar) {
+  EvaluateTargetImageRows(*tilt_image_, obs, target_in_Dbar, &tilt_rows_);
+  // All in T's axes, the approach's velocity frame; R_D^T maps T's axes to D's, so its last row
+  // is D's z axis in T.
+  const Eigen::Matrix3d R_T_Dbar = target_in_Dbar.R_D_F().transpose();
+  const Eigen::Matrix3d R_D_T = obs.R_D_Dbar * target_in_Dbar.R_D_F();
+  const TiltResponse response = PredictTiltResponse(
+      R_D_T.row(2).transpose(), R_T_Dbar * obs.tracker_force_Dbar_N,
+      R_T_Dbar * obs.last_command_Dbar_mps, obs.tracker_gain_Ns_per_m);
+  if (!response.valid) return;
+  // One row per image edge, its nearest corner's at the last command: a turn moves every corner
+  // by nearly the same angle, and four rows keep the filter small.
+  constexpr int kEdges = RectFovCbf::kEdges;  // tilt_image_ is a rect_fov: row 4 k + e
+  for (int edge = 0; edge < kEdges; ++edge) {
+    const BarrierRow* nearest = nullptr;
+    double nearest_h = 0.0;
+    for (int i = edge; i < tilt_rows_.size; i += kEdges) {
+      const BarrierRow& row = tilt_rows_.rows[i];
+      const double h = row.h + row.dh_dtilt.dot(response.psi);
+      if (nearest == nullptr || h < nearest_h) {
+        nearest = &row;
+        nearest_h = h;
+      }
+    }
+    if (nearest != nullptr &&
+        extra_rows_.push_back(
+            TiltPredictedRow(*nearest, response, params_.tilt_prediction.margin_rad))) {
+      ++predicted_rows_;
+    }
   }
 }
 

@@ -67,6 +67,11 @@ std::unique_ptr<BarrierFunction> MakeDescendingFovBarrier(const MissionParams& p
   return MakeTargetImageBarrier(params, 2.0 * std::numbers::pi / 180.0);  // rect_fov's default
 }
 
+std::unique_ptr<BarrierFunction> MakeTiltImageBarrier(const MissionParams& params) {
+  if (!params.tilt_prediction.enabled) return nullptr;
+  return MakeTargetImageBarrier(params, 2.0 * std::numbers::pi / 180.0);  // rect_fov's default
+}
+
 std::unique_ptr<BarrierFunction> MakeSwitchImageBarrier(const MissionParams& params) {
   if (params.switch_image_margin_rad < 0.0) return nullptr;
   return MakeTargetImageBarrier(params, params.switch_image_margin_rad);

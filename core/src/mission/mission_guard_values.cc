@@ -18,9 +18,15 @@ bool FliesOnAFrame(MissionPhase phase) {
          phase == MissionPhase::kApproaching || phase == MissionPhase::kLanding;
 }
 
-// The angle of p_D from Z_D, the camera's axis.
-double OffAxisAngle(const Eigen::Vector3d& p_D) {
-  return std::atan2(p_D.head<2>().norm(), p_D.z());
+// The angle of p from the z axis of the frame it is given in.
+double OffAxisAngle(const Eigen::Vector3d& p) {
+  return std::atan2(p.head<2>().norm(), p.z());
+}
+
+// The angle from the vertical of the direction from the camera (at p_D_C in D) to F's origin, in
+// F's level axes: what the tilt of D does not change.
+double LevelOffAxisAngle(const FramePose& F_in_D, const Eigen::Vector3d& p_D_C) {
+  return OffAxisAngle(F_in_D.q_D_F.conjugate() * (F_in_D.p_D_F - p_D_C));
 }
 
 }  // namespace
@@ -107,7 +113,9 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
   // In view: the target's origin near Z_D, the camera's axis, and its marker inside the image.
   const bool in_view =
       g->target_tracked &&
-      OffAxisAngle(obs.target->pose.p_D_F) <= params_.switch_max_off_axis_rad &&
+      (params_.switch_off_axis_level
+           ? LevelOffAxisAngle(obs.target->pose, params_.vcbf.p_D_C)
+           : OffAxisAngle(obs.target->pose.p_D_F)) <= params_.switch_max_off_axis_rad &&
       TargetWellInsideTheImage(obs);
   if (!in_view) switchable_but_tracking_since_s_.reset();
   g->target_switchable = in_view && TrackerSettled(obs);

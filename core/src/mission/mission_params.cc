@@ -68,6 +68,9 @@ std::string ValidateNumbers(const MissionParams& p) {
 std::string MissionParams::Validate() const {
   if (std::string why = vcbf.Validate(); !why.empty()) return "vcbf." + why;
   if (std::string why = robust_margin.Validate(); !why.empty()) return "robust_margin." + why;
+  if (std::string why = tilt_prediction.Validate(); !why.empty()) {
+    return "tilt_prediction." + why;
+  }
   if (std::string why = ValidateNumbers(*this); !why.empty()) return why;
   if (std::string why = BarrierError("ascending_barrier", ascending_barrier,
                                      &MakeAscendingBarrier, *this);

@@ -34,6 +34,7 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.Number("alpha_v_per_s", &p->alpha_v);
   f.Integer("switch_min_frames", &p->switch_min_frames);
   f.Degrees("switch_max_off_axis_deg", &p->switch_max_off_axis_rad, 0.0, 89.9);
+  f.Bool("switch_off_axis_level", &p->switch_off_axis_level);
   f.Degrees("switch_image_margin_deg", &p->switch_image_margin_rad, -1.0, 28.0);
   f.Number("switch_max_tracking_error_mps", &p->switch_max_tracking_error_mps);
   f.Number("switch_max_tracking_wait_s", &p->switch_max_tracking_wait_s);
@@ -71,6 +72,10 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   robust.Number("tracking_error_floor_mps", &p->robust_margin.tracking_error_floor_mps);
   robust.Bool("descending", &p->robust_margin.descending);
   robust.RejectUnknownKeys();
+  config::YamlFields tilt = f.Map("tilt_prediction");
+  tilt.Bool("enabled", &p->tilt_prediction.enabled);
+  tilt.Degrees("margin_deg", &p->tilt_prediction.margin_rad, 0.0, 28.0);
+  tilt.RejectUnknownKeys();
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }

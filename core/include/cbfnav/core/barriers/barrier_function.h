@@ -37,6 +37,10 @@ struct BarrierRow {
   /// What a robust margin of 1 rad of attitude is in h_i's units (FilterRequest::h_margin is an
   /// angle): 1 for an angular barrier, the point's range in m for a metric one.
   double margin_scale = 1.0;
+  /// dh_i / dphi: how h_i changes when the body (and the camera with it) turns by a small
+  /// rotation vector phi given in B's axes. Zero for a barrier the camera's attitude does not
+  /// move; what lets the mission predict the tilt a command causes (tilt_prediction.h).
+  Eigen::Vector3d dh_dtilt = Eigen::Vector3d::Zero();
 };
 
 /// The most rows one barrier gives (four image edges for each of four layout corners).

@@ -25,6 +25,8 @@ class FilterRows {
   bool empty() const { return size_ == 0; }
   bool full() const { return size_ == kMaxFilterRows; }
   void clear() { size_ = 0; }
+  /// Keeps the first `size` entries (all of them when there are fewer).
+  void truncate(int size) { size_ = size < 0 ? 0 : (size < size_ ? size : size_); }
   /// Appends `item`; returns false (and appends nothing) when the list is full.
   bool push_back(const T& item) {
     if (full()) return false;

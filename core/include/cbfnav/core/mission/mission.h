@@ -48,6 +48,11 @@ struct MissionObservation {
   /// view needs (BarrierContext; docs/rect_fov.md). The paper's barriers ignore both.
   Eigen::Matrix3d R_D_Dbar = Eigen::Matrix3d::Identity();
   Eigen::Vector3d omega_D = Eigen::Vector3d::Zero();
+  /// The velocity tracker's last force and command, in Dbar's axes, and its gain K_v: what the
+  /// tilt a new command will cause is predicted from (tilt_prediction.h). Zero before the first.
+  Eigen::Vector3d tracker_force_Dbar_N = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_command_Dbar_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tracker_gain_Ns_per_m = Eigen::Vector3d::Zero();
 };
 
 /// The frame a mission velocity is expressed in.
@@ -91,6 +96,9 @@ struct MissionCommand {
   std::optional<double> h_d; ///< DCBF value this step, when evaluated
   double altitude_m = 0.0;   ///< the altitude the ceiling used, m
   bool switched = false;     ///< the phase changed this step (see Mission::switches())
+  /// The tilt-predicted rows conflicted with the others and this step was filtered without
+  /// them (tilt_prediction).
+  bool predicted_rows_dropped = false;
 };
 
 /// The switched-CBF mission of the paper: the phase machine with each phase's frame, nominal
@@ -164,6 +172,10 @@ class Mission {
   void AddTargetFovRows(const MissionObservation& observation, const FramePose& target_in_Dbar);
   /// `barrier`'s rows of the target's marker as the camera sees it now (docs/rect_fov.md): its
   /// origin from the drone in T's axes, the camera's true attitude in T, the body rate.
+  /// The target marker's rows at the attitude the command will tilt the drone to
+  /// (tilt_prediction) into extra_rows_: for each image edge, its nearest corner's.
+  void AddTiltPredictedRows(const MissionObservation& observation,
+                            const FramePose& target_in_Dbar);
   static void EvaluateTargetImageRows(const BarrierFunction& barrier,
                                       const MissionObservation& observation,
                                       const FramePose& target_in_Dbar, BarrierRows* rows);
@@ -187,6 +199,9 @@ class Mission {
   BarrierRows switch_image_rows_;
   FilterRows<CbfRow> extra_rows_;  // this step's rows beside the barrier's
   BarrierRows fov_rows_;           // the target marker's rows before their robust form
+  std::unique_ptr<BarrierFunction> tilt_image_;  // the tilt-predicted rows' barrier, or null
+  BarrierRows tilt_rows_;          // its rows at the attitude now
+  int predicted_rows_ = 0;         // how many of extra_rows_, at its end, are tilt-predicted
   std::unique_ptr<BarrierFunction> descending_barrier_;  // approaching and landing
   DescendingCbfParams dcbf_params_;  // the switching rule's gains, handed to descending_barrier_
   MissionPhase phase_ = MissionPhase::kTakeOff;

@@ -25,6 +25,10 @@ std::unique_ptr<BarrierFunction> MakeTakeOffBarrier(const MissionParams& params,
 /// params.descending_fov_rows; else null. Its rows go beside the DCBF (docs/rect_fov.md).
 std::unique_ptr<BarrierFunction> MakeDescendingFovBarrier(const MissionParams& params);
 
+/// The same barrier when params.tilt_prediction.enabled, for the rows at the predicted attitude
+/// (tilt_prediction.h); else null.
+std::unique_ptr<BarrierFunction> MakeTiltImageBarrier(const MissionParams& params);
+
 /// The same corners with params.switch_image_margin_rad inside each image edge, for the switching
 /// guard (every row >= 0: the whole marker is that far inside the image); null when the margin
 /// is negative (no image test).

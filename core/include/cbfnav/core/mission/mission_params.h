@@ -7,6 +7,7 @@
 
 #include "cbfnav/core/barriers/visual_locking_cbf.h"
 #include "cbfnav/core/mission/robust_margin.h"
+#include "cbfnav/core/mission/tilt_prediction.h"
 #include "cbfnav/config/parameter_map.h"
 
 namespace cbfnav::core {
@@ -57,6 +58,12 @@ struct MissionParams {
   /// ... with the target at most this far off the camera's axis, rad: flying on brings it toward
   /// the axis, unless the ascent has stalled (then any tracked target is taken).
   double switch_max_off_axis_rad = 25.0 * std::numbers::pi / 180.0;
+  /// Where that angle is measured. false (the paper's): from the axis of the frame the poses are
+  /// seen from, which tilts with the drone, so a braking tilt toward the target flatters it.
+  /// true: from the camera to the target's origin, from the vertical of the target's level
+  /// frame: the angle the target is at once the drone flies level (docs/rect_fov.md, "The
+  /// approach's start").
+  bool switch_off_axis_level = false;
   /// ... and with every corner of the target's marker this far inside each edge of the camera's
   /// rectangular image, rad (rect_fov's edges, docs/rect_fov.md): the approach's first
   /// acceleration tilts the camera, and a marker taken at the image's edge may then leave it.
@@ -87,6 +94,9 @@ struct MissionParams {
   /// approaching and landing on the target (docs/rect_fov.md; off: the paper's). The marker is
   /// configs/layouts/target_marker.yaml's, the camera the ascending barrier's defaults.
   bool descending_fov_rows = false;
+  /// Beside the DCBF, the target marker's image rows at the attitude the command will tilt the
+  /// drone to, while approaching and landing on the target (tilt_prediction.h; off: the paper's).
+  TiltPredictionParams tilt_prediction;
   Eigen::Vector3d K_nominal{1.2, 1.2, 1.2};  ///< diagonal of K in u_T = K (p_goal - p_T), 1/s
   /// How close to the landing altitude counts as the landing region, m.
   double landing_region_tolerance_m = 0.02;
