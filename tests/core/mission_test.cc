@@ -19,18 +19,24 @@ constexpr double kDeg = kPi / 180.0;
 
 Eigen::Matrix3d Yaw(double psi) { return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix(); }
 
-// A level drone at p_W_D with yaw psi_W in the base frame; a robot frame F at (R_W_F, p_W_F).
+// A drone at p_W_D with attitude R_W_D in the base frame; a robot frame F at (R_W_F, p_W_F).
 // Returns F seen from D, as the pose sensor reports it: R_D^F = R_W_D^T R_W_F,
 // p_D^F = R_W_D^T (p_W_F - p_W_D).
-StampedFramePose Seen(const Eigen::Vector3d& p_W_D, double psi_W, const Eigen::Matrix3d& R_W_F,
-                      const Eigen::Vector3d& p_W_F, double stamp_s) {
-  const Eigen::Matrix3d R_W_D = Yaw(psi_W);
+StampedFramePose SeenFrom(const Eigen::Matrix3d& R_W_D, const Eigen::Vector3d& p_W_D,
+                          const Eigen::Matrix3d& R_W_F, const Eigen::Vector3d& p_W_F,
+                          double stamp_s) {
   StampedFramePose seen;
   seen.pose.valid = true;
   seen.pose.q_D_F = Eigen::Quaterniond(R_W_D.transpose() * R_W_F);
   seen.pose.p_D_F = R_W_D.transpose() * (p_W_F - p_W_D);
   seen.stamp_s = stamp_s;
   return seen;
+}
+
+// The same from a level drone with yaw psi_W.
+StampedFramePose Seen(const Eigen::Vector3d& p_W_D, double psi_W, const Eigen::Matrix3d& R_W_F,
+                      const Eigen::Vector3d& p_W_F, double stamp_s) {
+  return SeenFrom(Yaw(psi_W), p_W_D, R_W_F, p_W_F, stamp_s);
 }
 
 // The paper's setting 1: R_W^T1 and p_W^T1.
@@ -224,6 +230,93 @@ TEST(SwitchImageGuard, AMarginOutOfRangeIsNamed) {
   MissionParams params;
   params.switch_image_margin_rad = 0.6;
   EXPECT_THAT(params.Validate(), ::testing::HasSubstr("switch_image_margin_rad = 0.6"));
+}
+
+// The switching guard's angle from the vertical or the hover axis (switch_off_axis_from; the
+// body's axis by default).
+MissionParams WithSwitchAxis(SwitchAxis axis, double max_altitude_m = 2.5) {
+  MissionParams params;
+  params.switch_off_axis_from = axis;
+  params.max_altitude_m = max_altitude_m;
+  return params;
+}
+
+// The target as seen from a frame D pitched by theta about its y axis (nose up for theta > 0)
+// at p_W_D, the way the mission sees the poses from the tilted smoothed body frame.
+MissionObservation PitchedAt(double t, const Eigen::Vector3d& p_W_D, double theta_rad) {
+  const Eigen::Matrix3d R_W_D =
+      Eigen::AngleAxisd(theta_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  MissionObservation obs;
+  obs.t_s = t;
+  obs.base = SeenFrom(R_W_D, p_W_D, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), t);
+  obs.target = SeenFrom(R_W_D, p_W_D, kR_W_T, kp_W_T, t);
+  return obs;
+}
+
+// Steps 10 camera frames from t with `obs`; returns the last phase.
+MissionPhase StepFrames(Mission* mission, MissionObservation obs, double t) {
+  MissionPhase phase = mission->phase();
+  for (int k = 0; k < 10; ++k) {
+    obs.t_s = t + k / 30.0;
+    obs.base->stamp_s = obs.target->stamp_s = obs.t_s;
+    phase = mission->Step(obs).phase;
+  }
+  return phase;
+}
+
+TEST(SwitchAxis, FromTheVerticalTheCamerasOffsetAndNotTheBrakingTiltCount) {
+  // GIVEN the drone level at 0.6 m along x, 1.2 m above the base: the target's origin is 24.3
+  // degrees off the body's axis (GoTo switches there), but from the camera (0.1 m aft, 0.1 m
+  // below the body's centre) it is at [0.6, -0.1, 1.03]: atan(0.608 / 1.03) = 30.6 degrees off
+  // the vertical
+  Mission level(WithSwitchAxis(SwitchAxis::kVertical), MakeSafetyFilter("cbf_qp"));
+  level.Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));  // take-off -> ascending
+  ASSERT_EQ(level.phase(), MissionPhase::kAscending);
+  EXPECT_EQ(StepFrames(&level, PitchedAt(1.0, {0.6, 0.0, -1.2}, 0.0), 1.0),
+            MissionPhase::kAscending);
+  // WHEN the drone brakes, pitched 12 degrees nose up, at 0.3 m: the body's axis sees the
+  // target at 35.5 - 12 = 23.5 degrees, the vertical, from the camera, at about 41
+  Mission body(WithSwitchAxis(SwitchAxis::kBody), MakeSafetyFilter("cbf_qp"));
+  body.Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));
+  EXPECT_EQ(StepFrames(&body, PitchedAt(2.0, {0.3, 0.0, -1.2}, 12.0 * kDeg), 2.0),
+            MissionPhase::kApproaching);  // THEN the paper's rule takes it
+  EXPECT_EQ(StepFrames(&level, PitchedAt(2.0, {0.3, 0.0, -1.2}, 12.0 * kDeg), 2.0),
+            MissionPhase::kAscending);    // and the vertical does not
+  // WHEN flying on to 0.8 m brings it to atan(0.412 / 1.03) = 21.8 degrees THEN it switches
+  EXPECT_EQ(StepFrames(&level, PitchedAt(3.0, {0.8, 0.0, -1.2}, 0.0), 3.0),
+            MissionPhase::kApproaching);
+}
+
+TEST(SwitchAxis, FromTheHoverAxisAHeadwindsTiltCounts) {
+  // GIVEN the drone level at 0.8 m, the target 21.8 degrees off the vertical from the camera,
+  // and the tracker holding 3.5 N against a headwind (m_hat g = 19.62 N): hovering, the body
+  // leans 10.1 degrees into the wind and the down-facing camera looks aft, about 32 degrees from
+  // the target
+  MissionObservation obs = PitchedAt(1.0, {0.8, 0.0, -1.2}, 0.0);
+  obs.hover_force_Dbar_N = Eigen::Vector3d(3.5, 0.0, -19.62);
+  Mission hover(WithSwitchAxis(SwitchAxis::kHover), MakeSafetyFilter("cbf_qp"));
+  hover.Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));
+  EXPECT_EQ(StepFrames(&hover, obs, 1.0), MissionPhase::kAscending);
+  // THEN the vertical takes it, and so does the hover axis in calm air
+  Mission vertical(WithSwitchAxis(SwitchAxis::kVertical), MakeSafetyFilter("cbf_qp"));
+  vertical.Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));
+  EXPECT_EQ(StepFrames(&vertical, obs, 1.0), MissionPhase::kApproaching);
+  obs.hover_force_Dbar_N = Eigen::Vector3d(0.0, 0.0, -19.62);
+  EXPECT_EQ(StepFrames(&hover, obs, 2.0), MissionPhase::kApproaching);
+}
+
+TEST(SwitchAxis, AtTheCeilingTheBodysAxisDecides) {
+  // GIVEN the drone level over the base, 2.48 m up: the target is 24.6 degrees off the body's
+  // axis, 27.5 off the vertical from the camera
+  for (const double ceiling_m : {2.5, 3.5}) {
+    Mission mission(WithSwitchAxis(SwitchAxis::kVertical, ceiling_m), MakeSafetyFilter("cbf_qp"));
+    mission.Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));
+    // THEN at a 2.5 m ceiling it switches (climbing on cannot bring the vertical angle in);
+    // under a 3.5 m one it climbs on
+    EXPECT_EQ(StepFrames(&mission, PitchedAt(1.0, {0.0, 0.0, -2.48}, 0.0), 1.0),
+              ceiling_m < 3.0 ? MissionPhase::kApproaching : MissionPhase::kAscending)
+        << ceiling_m;
+  }
 }
 
 // The switching guard's tracking test at 0.02 m/s (switch_max_tracking_error_mps; off by

@@ -94,18 +94,24 @@ TEST(MissionConfig, TheSwitchingGuardsTrackingTestIsReadAndChecked) {
               HasSubstr("switch_max_tracking_wait_s = 100"));
 }
 
-TEST(MissionConfig, TheLevelSwitchAndTheTiltPredictionAreReadAndChecked) {
+TEST(MissionConfig, TheSwitchAxisAndTheTiltPredictionAreReadAndChecked) {
   const MissionScenario off = ParseMissionScenario("sensing: ideal\n", "test.yaml", kConfigsDir);
-  EXPECT_FALSE(off.autopilot.mission.switch_off_axis_level);  // the paper's rule
+  EXPECT_EQ(off.autopilot.mission.switch_off_axis_from, core::SwitchAxis::kBody);  // the paper's
   EXPECT_FALSE(off.autopilot.mission.tilt_prediction.enabled);
   const MissionScenario on = ParseMissionScenario(
-      "sensing: ideal\nmission: {switch_off_axis_level: true, "
+      "sensing: ideal\nmission: {switch_off_axis_from: hover, "
       "tilt_prediction: {enabled: true, margin_deg: 3}}\n",
       "test.yaml", kConfigsDir);
-  EXPECT_TRUE(on.autopilot.mission.switch_off_axis_level);
+  EXPECT_EQ(on.autopilot.mission.switch_off_axis_from, core::SwitchAxis::kHover);
   EXPECT_TRUE(on.autopilot.mission.tilt_prediction.enabled);
   EXPECT_NEAR(on.autopilot.mission.tilt_prediction.margin_rad, 3.0 * std::numbers::pi / 180.0,
               1e-12);
+  EXPECT_EQ(ParseMissionScenario("sensing: ideal\nmission: {switch_off_axis_from: vertical}\n",
+                                 "test.yaml", kConfigsDir)
+                .autopilot.mission.switch_off_axis_from,
+            core::SwitchAxis::kVertical);
+  EXPECT_THAT(MissionConfigError("mission: {switch_off_axis_from: level}"),
+              HasSubstr("switch_off_axis_from"));
   EXPECT_THAT(MissionConfigError("mission: {tilt_prediction: {margin_deg: 40}}"),
               HasSubstr("margin_deg"));
   EXPECT_THAT(MissionConfigError("mission: {tilt_prediction: {enable: true}}"),

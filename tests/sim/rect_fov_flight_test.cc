@@ -104,7 +104,7 @@ TEST(RectFovFlight, TheLevelSwitchAndTheTiltPredictionKeepTheTargetInViewWhileAp
       "  ascending_barrier: rect_fov\n  robust_margin: {enabled: true}\n";
   const MissionResult before = MissionSimulation(Setting1With(robust_rect_fov)).Run();
   const MissionResult after = MissionSimulation(
-      Setting1With(robust_rect_fov + "  switch_off_axis_level: true\n"
+      Setting1With(robust_rect_fov + "  switch_off_axis_from: vertical\n"
                                      "  tilt_prediction: {enabled: true}\n"))
                                   .Run();
   ExpectLandedFiltering(after, core::MissionPhase::kApproaching);

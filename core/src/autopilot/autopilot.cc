@@ -91,7 +91,11 @@ void Autopilot::PositionStep(double t_s) {
     const Eigen::Matrix3d R_Dbar_i = R_Dbar_D * last_i.R_i_D().transpose();
     obs.tracker_force_Dbar_N = R_Dbar_i * output_.velocity.tau_p_i;
     obs.last_command_Dbar_mps = R_Dbar_i * output_.v_des_i;
-    obs.tracker_gain_Ns_per_m = flight_.velocity().params().K_v_Ns_per_m;
+    const AdaptiveVelocityController& tracker = flight_.velocity();
+    obs.tracker_gain_Ns_per_m = tracker.params().K_v_Ns_per_m;
+    obs.hover_force_Dbar_N =
+        R_Dbar_i * Eigen::Vector3d(tracker.d_hat_N().x(), tracker.d_hat_N().y(),
+                                   -tracker.m_hat_kg() * kGravity_mps2);
   }
   mission_command_ = mission_.Step(obs);
 

@@ -262,9 +262,12 @@ void Mission::Command(const MissionObservation& obs) {
         AddTargetFovRows(obs, site->pose);
       }
       // Only while approaching: low in the funnel the marker is wide in the image, and rows
-      // that hold its corners against every gust's tilt starve the DCBF (docs/rect_fov.md).
+      // that hold its corners against every gust's tilt starve the DCBF. Only while the camera
+      // sees it: rows of a marker already lost, relaxed to the box, would fly the drone away
+      // from it for as long as it stays lost (docs/rect_fov.md).
       if (tilt_image_ != nullptr && phase_ == MissionPhase::kApproaching &&
-          site_ == LandingSite::kTarget && site_known) {
+          site_ == LandingSite::kTarget && site_known &&
+          LossResponse(site, obs.t_s) == PoseLossResponse::kNone) {
         AddTiltPredictedRows(obs, site->pose);
       }
       CommandInFrame(site, obs.t_s, u_nom, *descending_barrier_, p_F_D, BarrierContext{},

@@ -23,11 +23,6 @@ double OffAxisAngle(const Eigen::Vector3d& p) {
   return std::atan2(p.head<2>().norm(), p.z());
 }
 
-// The angle from the vertical of the direction from the camera (at p_D_C in D) to F's origin, in
-// F's level axes: what the tilt of D does not change.
-double LevelOffAxisAngle(const FramePose& F_in_D, const Eigen::Vector3d& p_D_C) {
-  return OffAxisAngle(F_in_D.q_D_F.conjugate() * (F_in_D.p_D_F - p_D_C));
-}
 
 }  // namespace
 
@@ -113,9 +108,7 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
   // In view: the target's origin near Z_D, the camera's axis, and its marker inside the image.
   const bool in_view =
       g->target_tracked &&
-      (params_.switch_off_axis_level
-           ? LevelOffAxisAngle(obs.target->pose, params_.vcbf.p_D_C)
-           : OffAxisAngle(obs.target->pose.p_D_F)) <= params_.switch_max_off_axis_rad &&
+      SwitchOffAxisAngle(obs) <= params_.switch_max_off_axis_rad &&
       TargetWellInsideTheImage(obs);
   if (!in_view) switchable_but_tracking_since_s_.reset();
   g->target_switchable = in_view && TrackerSettled(obs);
@@ -136,6 +129,24 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
   }
   g->ascent_stalled = farthest_m_.has_value() && AtCeiling() &&
                       obs.t_s - farthest_since_s_ >= params_.ascent_stall_time_s;
+}
+
+double Mission::SwitchOffAxisAngle(const MissionObservation& obs) const {
+  const FramePose& target = obs.target->pose;
+  // At the ceiling the ascent can climb no more to bring a level angle in: the body's axis, as
+  // the paper's rule, rather than a stall and a return to the base.
+  if (params_.switch_off_axis_from == SwitchAxis::kBody || AtCeiling()) {
+    return OffAxisAngle(target.p_D_F);
+  }
+  // The direction from the camera to T's origin, in Dbar's axes, against the chosen axis.
+  const Eigen::Vector3d camera_to_target = target.p_D_F - params_.vcbf.p_D_C;
+  const Eigen::Vector3d vertical = target.R_D_F().col(2);  // T's z axis (down) in Dbar
+  const Eigen::Vector3d& hover_force = obs.hover_force_Dbar_N;
+  const Eigen::Vector3d axis =
+      params_.switch_off_axis_from == SwitchAxis::kHover && hover_force.norm() > 0.0
+          ? Eigen::Vector3d(-hover_force.normalized())
+          : vertical;
+  return std::atan2(camera_to_target.cross(axis).norm(), camera_to_target.dot(axis));
 }
 
 bool Mission::TrackerSettled(const MissionObservation& obs) {

@@ -34,7 +34,11 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.Number("alpha_v_per_s", &p->alpha_v);
   f.Integer("switch_min_frames", &p->switch_min_frames);
   f.Degrees("switch_max_off_axis_deg", &p->switch_max_off_axis_rad, 0.0, 89.9);
-  f.Bool("switch_off_axis_level", &p->switch_off_axis_level);
+  std::string switch_axis = "body";
+  f.OneOf("switch_off_axis_from", &switch_axis, {"body", "vertical", "hover"});
+  p->switch_off_axis_from = switch_axis == "vertical" ? core::SwitchAxis::kVertical
+                            : switch_axis == "hover"  ? core::SwitchAxis::kHover
+                                                      : core::SwitchAxis::kBody;
   f.Degrees("switch_image_margin_deg", &p->switch_image_margin_rad, -1.0, 28.0);
   f.Number("switch_max_tracking_error_mps", &p->switch_max_tracking_error_mps);
   f.Number("switch_max_tracking_wait_s", &p->switch_max_tracking_wait_s);

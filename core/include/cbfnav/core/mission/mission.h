@@ -53,6 +53,9 @@ struct MissionObservation {
   Eigen::Vector3d tracker_force_Dbar_N = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_command_Dbar_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d tracker_gain_Ns_per_m = Eigen::Vector3d::Zero();
+  /// The force the tracker would command with no velocity error, m_hat G + d_hat, in Dbar's
+  /// axes, N: the hover attitude in the wind it has estimated. Zero before the first command.
+  Eigen::Vector3d hover_force_Dbar_N = Eigen::Vector3d::Zero();
 };
 
 /// The frame a mission velocity is expressed in.
@@ -155,6 +158,8 @@ class Mission {
   void EvaluateAscentGuards(const MissionObservation& observation, MissionGuardValues* g);
   /// Every corner of the target's marker switch_image_margin_rad inside each image edge.
   bool TargetWellInsideTheImage(const MissionObservation& observation);
+  /// The target's angle that the switching guard compares with switch_max_off_axis_rad.
+  double SwitchOffAxisAngle(const MissionObservation& observation) const;
   // The switching guard's tracking test (switch_max_tracking_error_mps), with its time limit.
   bool TrackerSettled(const MissionObservation& observation);
   void Enter(const PhaseTransition& next, const MissionObservation& observation);

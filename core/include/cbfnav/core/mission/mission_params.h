@@ -14,6 +14,20 @@ namespace cbfnav::core {
 
 /// The mission's parameters. Defaults are the paper's (the `paper` preset) where it gives them;
 /// the others are cbfnav's choices, recorded in docs/deviations.md.
+/// The axis the switching guard measures the target's angle from.
+enum class SwitchAxis {
+  /// The axis of the frame the poses are seen from (the paper's): it tilts with the drone, so a
+  /// braking tilt toward the target flatters the angle.
+  kBody,
+  /// The vertical of the target's level frame, from the camera to the target's origin: the angle
+  /// once the drone flies level.
+  kVertical,
+  /// The axis the body has while the tracker holds the drone still against the wind it has
+  /// estimated (-(m_hat G + d_hat) / |.|), from the camera: the angle once the approach's
+  /// accelerations are over.
+  kHover,
+};
+
 struct MissionParams {
   // Take-off.
   double takeoff_altitude_m = 1.0;       ///< camera-tracked altitude above the base to reach, m
@@ -58,12 +72,8 @@ struct MissionParams {
   /// ... with the target at most this far off the camera's axis, rad: flying on brings it toward
   /// the axis, unless the ascent has stalled (then any tracked target is taken).
   double switch_max_off_axis_rad = 25.0 * std::numbers::pi / 180.0;
-  /// Where that angle is measured. false (the paper's): from the axis of the frame the poses are
-  /// seen from, which tilts with the drone, so a braking tilt toward the target flatters it.
-  /// true: from the camera to the target's origin, from the vertical of the target's level
-  /// frame: the angle the target is at once the drone flies level (docs/rect_fov.md, "The
-  /// approach's start").
-  bool switch_off_axis_level = false;
+  /// Which axis that angle is measured from (docs/rect_fov.md, "The approach's start").
+  SwitchAxis switch_off_axis_from = SwitchAxis::kBody;
   /// ... and with every corner of the target's marker this far inside each edge of the camera's
   /// rectangular image, rad (rect_fov's edges, docs/rect_fov.md): the approach's first
   /// acceleration tilts the camera, and a marker taken at the image's edge may then leave it.
