@@ -1,9 +1,11 @@
 // The mission's phase machine: one GIVEN / WHEN / THEN test per transition, a hand-written
 // transition table, the frame handover at detection, and pose loss in every phase.
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -317,6 +319,60 @@ TEST(SwitchAxis, AtTheCeilingTheBodysAxisDecides) {
               ceiling_m < 3.0 ? MissionPhase::kApproaching : MissionPhase::kAscending)
         << ceiling_m;
   }
+}
+
+// A plug-in that finds the problem infeasible whenever it is given rows beside the barrier's,
+// and passes the nominal command (clipped to the box) otherwise; it records each call's extra
+// rows.
+class InfeasibleWithExtraRows final : public SafetyFilter {
+ public:
+  std::string_view name() const override { return "infeasible_with_extra_rows"; }
+  std::vector<int> extra_rows_seen;
+
+ protected:
+  void DoFilter(const FilterRequest& request, FilterResult* result) override {
+    extra_rows_seen.push_back(request.extra_rows.size());
+    if (!request.extra_rows.empty()) {
+      result->status = FilterStatus::kFilterFailed;
+      result->qp_status = solvers::QpStatus::kInfeasible;
+      result->u = HoldVelocity(request.u_lo, request.u_hi);
+      return;
+    }
+    result->status = FilterStatus::kUnfiltered;
+    result->u = request.u_nom.cwiseMax(request.u_lo).cwiseMin(request.u_hi);
+  }
+};
+
+TEST(TiltPredictedRows, WhenTheyConflictTheStepIsFilteredAgainWithoutThemInsteadOfHeld) {
+  MissionParams params;
+  params.tilt_prediction.enabled = true;
+  auto filter = std::make_unique<InfeasibleWithExtraRows>();
+  InfeasibleWithExtraRows* seen = filter.get();
+  Mission mission(params, std::move(filter));
+  mission.Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));  // take-off -> ascending
+  StepFrames(&mission, PitchedAt(0.1, {0.6, 0.0, -1.2}, 0.0), 0.1);  // -> approaching
+  ASSERT_EQ(mission.phase(), MissionPhase::kApproaching);
+  // GIVEN the target in view while approaching, but no force from the tracker yet: no
+  // prediction, so no predicted rows and one filter call
+  MissionObservation obs = PitchedAt(1.0, {0.6, 0.0, -1.2}, 0.0);
+  seen->extra_rows_seen.clear();
+  const MissionCommand before = mission.Step(obs);
+  EXPECT_EQ(seen->extra_rows_seen, std::vector<int>({0}));
+  EXPECT_FALSE(before.predicted_rows_dropped);
+  // WHEN the tracker hovers (19.62 N up, K_v 12, 12, 20): four predicted rows, one per image
+  // edge, which the plug-in finds infeasible
+  obs.t_s = obs.base->stamp_s = obs.target->stamp_s = 1.02;
+  obs.tracker_force_Dbar_N = Eigen::Vector3d(0.0, 0.0, -19.62);
+  obs.tracker_gain_Ns_per_m = Eigen::Vector3d(12.0, 12.0, 20.0);
+  seen->extra_rows_seen.clear();
+  const MissionCommand c = mission.Step(obs);
+  // THEN the step is filtered again without them, and flies that answer, not the hold
+  EXPECT_EQ(seen->extra_rows_seen, std::vector<int>({4, 0}));
+  EXPECT_TRUE(c.predicted_rows_dropped);
+  EXPECT_EQ(c.filter.status, FilterStatus::kUnfiltered);
+  EXPECT_EQ(c.u, c.u_nom.cwiseMax(Eigen::Vector3d::Constant(-0.1))
+                     .cwiseMin(Eigen::Vector3d::Constant(0.1)));
+  EXPECT_GT(c.u.norm(), 0.0);
 }
 
 // The switching guard's tracking test at 0.02 m/s (switch_max_tracking_error_mps; off by
