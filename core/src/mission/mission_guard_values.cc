@@ -18,11 +18,10 @@ bool FliesOnAFrame(MissionPhase phase) {
          phase == MissionPhase::kApproaching || phase == MissionPhase::kLanding;
 }
 
-// The angle of p from the z axis of the frame it is given in.
-double OffAxisAngle(const Eigen::Vector3d& p) {
-  return std::atan2(p.head<2>().norm(), p.z());
+// The angle of p_D from Z_D, the camera's axis.
+double OffAxisAngle(const Eigen::Vector3d& p_D) {
+  return std::atan2(p_D.head<2>().norm(), p_D.z());
 }
-
 
 }  // namespace
 
