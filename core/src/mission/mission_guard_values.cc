@@ -104,7 +104,8 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
     target_streak_stamp_s_ = obs.target->stamp_s;
   }
   g->target_tracked = target_streak_ >= params_.switch_min_frames;
-  // In view: the target's origin near Z_D, the camera's axis, and its marker inside the image.
+  // In view: the target's origin near the switch's axis (SwitchOffAxisAngle), and its marker
+  // inside the image.
   const bool in_view =
       g->target_tracked &&
       SwitchOffAxisAngle(obs) <= params_.switch_max_off_axis_rad &&

@@ -105,7 +105,7 @@ struct MissionParams {
   /// configs/layouts/target_marker.yaml's, the camera the ascending barrier's defaults.
   bool descending_fov_rows = false;
   /// Beside the DCBF, the target marker's image rows at the attitude the command will tilt the
-  /// drone to, while approaching and landing on the target (tilt_prediction.h; off: the paper's).
+  /// drone to, while approaching the target and seeing it (tilt_prediction.h; off: the paper's).
   TiltPredictionParams tilt_prediction;
   Eigen::Vector3d K_nominal{1.2, 1.2, 1.2};  ///< diagonal of K in u_T = K (p_goal - p_T), 1/s
   /// How close to the landing altitude counts as the landing region, m.

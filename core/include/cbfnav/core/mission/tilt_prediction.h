@@ -22,8 +22,8 @@ namespace cbfnav::core {
 /// The tracker's adaptive terms (kappa, d_hat, m_hat) and the attitude loop's overshoot are
 /// left out: the margin covers them.
 struct TiltPredictionParams {
-  /// The target marker's predicted image rows while approaching and landing on the target
-  /// (off: the paper's filter).
+  /// The target marker's predicted image rows while approaching the target with a fresh pose of
+  /// it (off: the paper's filter).
   bool enabled = false;
   /// The marker's corners stay this far inside each image edge at the predicted attitude, rad,
   /// beyond the rows' own 2 degree angle margin.
