@@ -375,6 +375,45 @@ TEST(TiltPredictedRows, WhenTheyConflictTheStepIsFilteredAgainWithoutThemInstead
   EXPECT_GT(c.u.norm(), 0.0);
 }
 
+TEST(TakeOffOutsideTheVcbfsSafeSet, FliesTheCentringClimbWithoutAskingTheFilter) {
+  auto filter = std::make_unique<InfeasibleWithExtraRows>();
+  InfeasibleWithExtraRows* asked = filter.get();
+  Mission mission(MissionParams{}, std::move(filter));
+  // GIVEN the drone 0.3 m over the base, 0.05 m to its right (+y): the camera, 0.1 m behind and
+  // 0.1 m below the body, sees the base's origin at (0.1, -0.05, 0.2), atan(0.112 / 0.2) = 29.2
+  // degrees off its axis, outside the 25 degree half-cone: h = 25 - 29.2 = -4.2 degrees
+  const MissionCommand c = mission.Step(PitchedAt(0.0, {0.0, 0.05, -0.3}, 0.0));
+  // THEN take-off flies its nominal, K p_D^W and the box's climb: (0, -1.2 * 0.05, -0.1), and
+  // the filter, which would fly the box's corner that turns the camera over the base, is not asked
+  EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
+  EXPECT_TRUE(c.pose_trusted);
+  ASSERT_TRUE(c.h_v.has_value());
+  EXPECT_NEAR(*c.h_v, (25.0 - std::atan2(std::hypot(0.1, 0.05), 0.2) / kDeg) * kDeg, 1e-12);
+  EXPECT_NEAR(*c.h_v, -4.2 * kDeg, 0.05 * kDeg);
+  EXPECT_TRUE(asked->extra_rows_seen.empty());
+  EXPECT_EQ(c.filter.status, FilterStatus::kUnfiltered);
+  EXPECT_NEAR((c.u - Eigen::Vector3d(0.0, -0.06, -0.1)).norm(), 0.0, 1e-12);
+  // WHEN it has climbed to 0.6 m over the base: (0.1, -0.05, 0.5) is 12.6 degrees off the axis
+  const MissionCommand inside = mission.Step(PitchedAt(0.1, {0.0, 0.05, -0.6}, 0.0));
+  // THEN inside the safe set the filter is asked, once, and its answer flown
+  EXPECT_EQ(inside.phase, MissionPhase::kTakeOff);
+  ASSERT_TRUE(inside.h_v.has_value());
+  EXPECT_NEAR(*inside.h_v, (25.0 - 12.6) * kDeg, 0.05 * kDeg);
+  EXPECT_EQ(asked->extra_rows_seen, std::vector<int>({0}));
+}
+
+TEST_F(MissionTest, TakeOffInsideTheVcbfsSafeSetIsFiltered) {
+  // GIVEN the base tracked 0.6 m below, the drone 0.05 m forward of it (its camera then over
+  // the base: h > 0)
+  const MissionCommand& c = mission_.Step(At(0.0, {0.05, 0.0, -0.6}));
+  // THEN the QP filtered the step
+  EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
+  ASSERT_TRUE(c.h_v.has_value());
+  EXPECT_GT(*c.h_v, 0.0);
+  EXPECT_EQ(c.filter.status, FilterStatus::kFiltered);
+  EXPECT_NE(c.filter.qp_status, solvers::QpStatus::kNotSolved);
+}
+
 // The switching guard's tracking test at 0.02 m/s (switch_max_tracking_error_mps; off by
 // default).
 MissionParams WithTrackingGuard() {

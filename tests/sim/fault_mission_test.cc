@@ -30,8 +30,14 @@ bool InTheAir(MissionPhase phase) {
          phase == MissionPhase::kApproaching || phase == MissionPhase::kLanding;
 }
 
+// Take-off with its VCBF below zero, where the mission flies the nominal climb unfiltered.
+bool TakeOffOutsideItsSafeSet(const TrajectoryRow& row) {
+  return row.phase == MissionPhase::kTakeOff && row.h_v.has_value() && *row.h_v < 0.0;
+}
+
 // Commands finite everywhere, and in the air either filtered or the pose-loss command: hold
-// (zero), climb, or the blind climb of take-off. Never the unfiltered nominal.
+// (zero), climb, or the blind climb of take-off. The unfiltered nominal only where the mission
+// flies it by design: in take-off while the VCBF is below zero (Mission::Command).
 void ExpectSafeCommands(const MissionScenario& s, const MissionResult& r) {
   // The autopilot never had to replace a broken rotor command: every stage upstream held.
   EXPECT_EQ(r.rotor_command_replacements, 0);
@@ -47,7 +53,12 @@ void ExpectSafeCommands(const MissionScenario& s, const MissionResult& r) {
       safe &= (row.pose_loss == PoseLossResponse::kHold && row.u.isZero(0.0)) ||
               (row.pose_loss == PoseLossResponse::kClimb && row.u == climb);
     }
-    if (row.pose_trusted) safe &= row.filter_status != FilterStatus::kUnfiltered;
+    if (row.pose_trusted && row.filter_status == FilterStatus::kUnfiltered) {
+      const Eigen::Vector3d& v_max = s.autopilot.mission.v_max_mps;
+      safe &= TakeOffOutsideItsSafeSet(row) &&
+              row.u.head<2>() == row.u_nom.head<2>().cwiseMax(-v_max.head<2>()).cwiseMin(
+                                     v_max.head<2>());
+    }
     if (!safe && ++unsafe <= 3) {
       ADD_FAILURE() << "t = " << row.t_s << " phase " << core::ToString(row.phase) << " u = "
                     << row.u.transpose() << " pose_loss " << core::ToString(row.pose_loss);
@@ -238,7 +249,7 @@ TEST(FailingBackend, FallsBackToAnalyticWithEachEventCounted) {
   EXPECT_EQ(r.filter_events.size(), MissionResult::kMaxFilterEvents);
   int fallback_rows = 0;
   for (const TrajectoryRow& row : r.rows) {
-    if (!row.pose_trusted) continue;
+    if (!row.pose_trusted || TakeOffOutsideItsSafeSet(row)) continue;
     EXPECT_NE(row.filter_status, FilterStatus::kUnfiltered);
     EXPECT_NE(row.filter_status, FilterStatus::kFilterFailed);
     if (!row.fallback_used) continue;
@@ -270,7 +281,7 @@ TEST(FailingBackend, WithTheFallbackFailingTooTheCommandIsTheHoldCommand) {
   ExpectSafeCommands(s, r);
   int filtered = 0;
   for (const TrajectoryRow& row : r.rows) {
-    if (!row.pose_trusted) continue;
+    if (!row.pose_trusted || TakeOffOutsideItsSafeSet(row)) continue;  // no filter asked
     ++filtered;
     EXPECT_EQ(row.filter_status, FilterStatus::kFilterFailed);
     EXPECT_TRUE(row.u.isZero(0.0));  // HoldVelocity of the symmetric box

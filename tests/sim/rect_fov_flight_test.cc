@@ -3,6 +3,7 @@
 // mission flown with it, with and without the robust margin, lands.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,18 +101,25 @@ TEST(RectFovFlight, WithTheTargetsRowsBesideTheDcbfItLands) {
 TEST(RectFovFlight, TheLevelSwitchAndTheTiltPredictionKeepTheTargetInViewWhileApproaching) {
   // Without them the switch takes a target that the braking tilt flatters, and the approach's
   // first acceleration tilts it out of the real image (docs/rect_fov.md, "The approach's start").
+  // Setting 1 on eight seeds: measured, 5 of 8 lose the marker without the keys, none with them.
   const std::string robust_rect_fov =
       "  ascending_barrier: rect_fov\n  robust_margin: {enabled: true}\n";
-  const MissionResult before = MissionSimulation(Setting1With(robust_rect_fov)).Run();
-  const MissionResult after = MissionSimulation(
-      Setting1With(robust_rect_fov + "  switch_off_axis_from: vertical\n"
-                                     "  tilt_prediction: {enabled: true}\n"))
-                                  .Run();
-  ExpectLandedFiltering(after, core::MissionPhase::kApproaching);
-  ASSERT_TRUE(before.target_markers_out_s.contains("approaching"));
-  ASSERT_TRUE(after.target_markers_out_s.contains("approaching"));
-  EXPECT_GT(before.target_markers_out_s.at("approaching"), 0.0);
-  EXPECT_EQ(after.target_markers_out_s.at("approaching"), 0.0);
+  int lost_before = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    MissionScenario before = Setting1With(robust_rect_fov);
+    MissionScenario after = Setting1With(robust_rect_fov +
+                                         "  switch_off_axis_from: vertical\n"
+                                         "  tilt_prediction: {enabled: true}\n");
+    before.seed = after.seed = seed;
+    const MissionResult without = MissionSimulation(before).Run();
+    const MissionResult with = MissionSimulation(after).Run();
+    ExpectLandedFiltering(with, core::MissionPhase::kApproaching);
+    ASSERT_TRUE(without.target_markers_out_s.contains("approaching")) << "seed " << seed;
+    ASSERT_TRUE(with.target_markers_out_s.contains("approaching")) << "seed " << seed;
+    lost_before += without.target_markers_out_s.at("approaching") > 0.0;
+    EXPECT_EQ(with.target_markers_out_s.at("approaching"), 0.0) << "seed " << seed;
+  }
+  EXPECT_GE(lost_before, 3);
 }
 
 class RectFovSetting1 : public ::testing::TestWithParam<bool> {};

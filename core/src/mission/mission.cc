@@ -156,7 +156,7 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
                              const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
                              const Eigen::Vector3d& barrier_argument,
                              const BarrierContext& context, double alpha, double h_margin,
-                             double disturbance_mps) {
+                             double disturbance_mps, std::optional<double> h_outside_safe_set) {
   command_.u_nom = u_nom;
   command_.pose_loss = LossResponse(pose, t_s);
   command_.pose_trusted = command_.pose_loss == PoseLossResponse::kNone ||
@@ -172,6 +172,10 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
     command_.u = command_.pose_loss == PoseLossResponse::kClimb
                      ? Eigen::Vector3d(0.0, 0.0, -max_climb_mps)
                      : Eigen::Vector3d::Zero();
+    return;
+  }
+  if (h_outside_safe_set.has_value()) {
+    FlyNominalOutsideSafeSet(u_nom, *h_outside_safe_set);
     return;
   }
   FilterRequest request;
@@ -197,6 +201,27 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
     command_.predicted_rows_dropped = true;
   }
   command_.u = command_.filter.u;
+}
+
+void Mission::FlyNominalOutsideSafeSet(const Eigen::Vector3d& u_nom, double h) {
+  Eigen::Vector3d u_lo = -params_.v_max_mps;
+  u_lo.z() = -MaxClimbSpeed(altitude_m_);
+  command_.u = u_nom.cwiseMax(u_lo).cwiseMin(params_.v_max_mps);
+  // No filter was asked: the log keeps the barrier's value and says the command is unfiltered.
+  FilterResult& f = command_.filter;
+  f.u = command_.u;
+  f.status = FilterStatus::kUnfiltered;
+  f.h = h;
+  f.constraint_row.setZero();
+  f.bound = f.enforced_bound = f.margin = 0.0;
+  f.rows.clear();
+  f.row_tolerance = 0.0;
+  f.qp_status = solvers::QpStatus::kNotSolved;
+  f.iterations = 0;
+  f.solve_time_s = 0.0;
+  f.solver_id = {};
+  f.fallback_used = false;
+  f.message.clear();
 }
 
 void Mission::Command(const MissionObservation& obs) {
@@ -235,10 +260,22 @@ void Mission::Command(const MissionObservation& obs) {
       const BarrierFunction& barrier = !ascending && takeoff_barrier_ != nullptr
                                            ? *takeoff_barrier_
                                            : *ascending_barrier_;
+      // Take-off starts outside the VCBF's safe set: from 0.1 m over the base the camera's cone
+      // holds the base's origin only with the camera right above it. There the relaxed filter
+      // would fly the box's corner that raises h fastest, against the centring that keeps the
+      // base under the drone, and a gust then carries the base out of view a few centimetres
+      // up. So while h < 0 take-off flies its nominal climb, unfiltered, and wherever h >= 0 the
+      // filter keeps it (docs/deviations.md). Take-off's barrier has one row
+      // (MakeTakeOffBarrier).
+      std::optional<double> h_outside;
+      if (!ascending && base_known) {
+        barrier.EvaluateRows(p_D_W, context, &takeoff_rows_);
+        if (takeoff_rows_.rows[0].h < 0.0) h_outside = takeoff_rows_.rows[0].h;
+      }
       CommandInFrame(obs.base, obs.t_s, u_nom, barrier, p_D_W, context,
                      params_.alpha_v,
                      ascending ? TiltMargin(obs.t_s) : 0.0,
-                     ascending ? DisturbanceBound(obs.t_s) : 0.0);
+                     ascending ? DisturbanceBound(obs.t_s) : 0.0, h_outside);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
       if (phase_ == MissionPhase::kTakeOff && !command_.pose_trusted) {
         command_.u = Eigen::Vector3d(0.0, 0.0, -MaxClimbSpeed(altitude_m_));
