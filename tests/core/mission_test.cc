@@ -150,8 +150,8 @@ TEST_F(MissionTest, DetectionHandsOverToTheTargetFrameWithThePaperSwitchingRule)
   const MissionCommand c = SeeTarget(1.0, {0.6, 0.0, -1.2}, 5);
   // THEN the mission is in the target frame, with the DCBF set from the switching state:
   // p_T = (R_W^T)^T (p_W_D - p_W^T) = [[0,-1,0],[1,0,0],[0,0,1]] [-0.5, 0.1, -1.13]
-  //     = [-0.1, -0.5, -1.13]; below the 1.75 m focus altitude, so K2 = 0 and
-  // K1 = 1 / (0.1^2 + 0.5^2) = 3.846.
+  //     = [-0.1, -0.5, -1.13]; below the 1.75 m focus altitude, so K2 = 0, and the ring at
+  // 1.25 times the drone's radius: K1 = 1 / (1.25^2 (0.1^2 + 0.5^2)) = 2.462.
   EXPECT_TRUE(c.switched);
   EXPECT_EQ(c.phase, MissionPhase::kApproaching);
   EXPECT_EQ(c.site, LandingSite::kTarget);
@@ -159,7 +159,7 @@ TEST_F(MissionTest, DetectionHandsOverToTheTargetFrameWithThePaperSwitchingRule)
   EXPECT_EQ(c.heading_frame, HeadingFrame::kTarget);
   const PhaseSwitch& s = mission_.switches().back();
   EXPECT_NEAR((s.p_site_D - Eigen::Vector3d(-0.1, -0.5, -1.13)).norm(), 0.0, 1e-12);
-  EXPECT_NEAR(s.dcbf.K1, 1.0 / 0.26, 1e-9);
+  EXPECT_NEAR(s.dcbf.K1, 1.0 / (1.5625 * 0.26), 1e-9);
   EXPECT_EQ(s.dcbf.K2, 0.0);
   EXPECT_EQ(s.dcbf.K3, 1.75);
   // Below the plane z_T = -1.75 the drone is unsafe (h_d = 1.13 - 1.75 < 0): it climbs.
@@ -477,10 +477,52 @@ TEST(SwitchTrackingGuard, ABoundOutOfRangeIsNamed) {
 TEST_F(MissionTest, DetectionAboveTheFocusAltitudeRaisesTheFunnel) {
   GoTo(MissionPhase::kAscending);
   const MissionCommand c = SeeTarget(1.0, {0.6, 0.0, -2.07}, 5);
-  // p_T.z = -2.07 + 0.07 = -2.0: K2 = -e (-2.0 + 1.75) = 0.25 e, and h_d = 0 at the peak.
+  // p_T = [-0.1, -0.5, -2.0] (as above, 0.87 m higher): K2 = -e (-2.0 + 1.75) = 0.25 e. The
+  // ring is at 1.25 times the drone's radius, so the drone is inside it, below the crest:
+  // K1 l = 1 / 1.5625 = 0.64, h_d = 2.0 - K2 (K1 l) exp(-K1 l) - 1.75
+  //                                = 0.25 (1 - e 0.64 exp(-0.64)) = 0.0167.
   EXPECT_EQ(c.phase, MissionPhase::kApproaching);
   EXPECT_NEAR(mission_.dcbf_params().K2, 0.25 * std::numbers::e, 1e-9);
+  ASSERT_TRUE(c.h_d.has_value());
+  EXPECT_NEAR(*c.h_d, 0.25 * (1.0 - std::numbers::e * 0.64 * std::exp(-0.64)), 1e-9);
+  EXPECT_GT(*c.h_d, 0.01);
+}
+
+// The paper's rule: the ring through the drone.
+class PapersRingTest : public MissionTest {
+ protected:
+  PapersRingTest() : MissionTest([] {
+    MissionParams params;
+    params.funnel_ring_ratio = 1.0;
+    return params;
+  }()) {}
+};
+
+TEST_F(PapersRingTest, PutsTheDroneOnTheFunnelsCrest) {
+  GoTo(MissionPhase::kAscending);
+  const MissionCommand c = SeeTarget(1.0, {0.6, 0.0, -2.07}, 5);
+  // eq. (K1_K2) as the paper writes it: K1 = 1 / l at the switch, so the drone is on the crest
+  // of the funnel's bump, h_d = 0, where any outward drift puts it on the outer slope.
+  EXPECT_EQ(c.phase, MissionPhase::kApproaching);
+  EXPECT_NEAR(mission_.dcbf_params().K1, 1.0 / 0.26, 1e-9);
+  ASSERT_TRUE(c.h_d.has_value());
   EXPECT_NEAR(*c.h_d, 0.0, 1e-9);
+}
+
+TEST_F(MissionTest, AReturnToABaseNearlyBelowGetsARingOfAtLeastTheMinimumRadius) {
+  GoTo(MissionPhase::kAscending);
+  const MissionParams& p = mission_.params();
+  // GIVEN an ascent stalled at the ceiling 3 cm from the base's axis, with no target in view
+  const Eigen::Vector3d above_base(0.03, 0.0, -p.max_altitude_m);
+  MissionCommand c;
+  for (double t = 1.0; t < 1.0 + p.ascent_stall_time_s + 0.05; t += 0.01) {
+    c = mission_.Step(At(t, above_base));
+  }
+  // THEN it approaches the base under a funnel whose ring is min_funnel_radius_m (0.2 m) wide,
+  // not 1.25 times 3 cm: K1 = 1 / 0.2^2 = 25, not 711
+  ASSERT_EQ(c.phase, MissionPhase::kApproaching);
+  ASSERT_EQ(c.site, LandingSite::kBase);
+  EXPECT_NEAR(mission_.dcbf_params().K1, 25.0, 1e-9);
 }
 
 TEST_F(MissionTest, ApproachingNeedsBothTheFocusBallAndTheHeading) {
@@ -799,12 +841,13 @@ TEST_F(MissionTest, AStalledAscentWithoutATargetReturnsToTheBase) {
   }
   // THEN it approaches the base: in W, toward the focus point above the base's origin, under a
   // DCBF set from the switching state p_W^D = [1.1, 0.05, -2.5] (above the 1.75 m focus
-  // altitude: K1 = 1 / (1.1^2 + 0.05^2), K2 = -e (-2.5 + 1.75))
+  // altitude: the ring at 1.25 times its radius, K1 = 1 / (1.25^2 (1.1^2 + 0.05^2)),
+  // K2 = -e (-2.5 + 1.75))
   EXPECT_EQ(c.phase, MissionPhase::kApproaching);
   EXPECT_EQ(c.site, LandingSite::kBase);
   EXPECT_EQ(c.frame, VelocityFrame::kBase);
   EXPECT_EQ(c.heading_frame, HeadingFrame::kBase);
-  EXPECT_NEAR(mission_.dcbf_params().K1, 1.0 / (1.21 + 0.0025), 1e-9);
+  EXPECT_NEAR(mission_.dcbf_params().K1, 1.0 / (1.5625 * (1.21 + 0.0025)), 1e-9);
   EXPECT_NEAR(mission_.dcbf_params().K2, 0.75 * std::numbers::e, 1e-9);
   EXPECT_LT(c.u_nom.x(), 0.0);  // back toward the base
   EXPECT_EQ(mission_.switches().back().site, LandingSite::kBase);

@@ -118,6 +118,17 @@ TEST(MissionConfig, TheSwitchAxisAndTheTiltPredictionAreReadAndChecked) {
               HasSubstr("enable"));
 }
 
+TEST(MissionConfig, TheFunnelsRingRatioIsReadAndChecked) {
+  const auto mission = [](const std::string& yaml) {
+    return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir)
+        .autopilot.mission;
+  };
+  EXPECT_EQ(mission("").funnel_ring_ratio, 1.25);
+  EXPECT_EQ(mission("mission: {funnel_ring_ratio: 1}\n").funnel_ring_ratio, 1.0);  // the paper's
+  EXPECT_THAT(MissionConfigError("mission: {funnel_ring_ratio: 0.8}"),
+              HasSubstr("funnel_ring_ratio"));
+}
+
 TEST(MissionConfig, TheBarometerIsReadAndChecked) {
   const auto imu = [](const std::string& yaml) {
     return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir).sim.imu;

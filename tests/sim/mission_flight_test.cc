@@ -63,8 +63,13 @@ void ExpectLandedLikeThePaper(const MissionResult& r) {
   // The approach switch sets K3 = the focus altitude, the landing switch the landing altitude.
   EXPECT_EQ(r.switches[1].dcbf.K3, 1.75);
   EXPECT_EQ(r.switches[2].dcbf.K3, 0.35);
-  // eq. (K1_K2) at the switching state, with the landing funnel's minimum ring radius
+  // eq. (K1_K2) at the switching state, the ring at 1.25 times its radius
+  // (mission.funnel_ring_ratio) and at least the minimum ring radius
   const double r_min = 0.2;  // mission.min_funnel_radius_m
+  EXPECT_NEAR(r.switches[1].dcbf.K1,
+              1.0 / std::max(1.5625 * r.switches[1].p_site_D.head<2>().squaredNorm(),
+                             r_min * r_min),
+              1e-6 * r.switches[1].dcbf.K1);
   EXPECT_NEAR(r.switches[2].dcbf.K1,
               1.0 / std::max(r.switches[2].p_site_D.head<2>().squaredNorm(), r_min * r_min),
               1e-6 * r.switches[2].dcbf.K1);

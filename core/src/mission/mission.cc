@@ -88,12 +88,14 @@ void Mission::Enter(const PhaseTransition& next, const MissionObservation& obs) 
     record.p_site_D = site->pose.p_F_D();
     const bool landing = next.phase == MissionPhase::kLanding;
     const double K3 = landing ? params_.landing_altitude_m : params_.focus_altitude_m;
-    // The landing funnel's ring is at least min_funnel_radius_m wide: outside its ring the DCBF
-    // pushes the drone away from the axis, so a ring narrower than the wind's drift would push
-    // it off the site (docs/deviations.md).
-    const double r_min = landing ? params_.min_funnel_radius_m : 0.0;
+    // The ring is put outside the drone, by funnel_ring_ratio and at least min_funnel_radius_m:
+    // outside its ring the DCBF pushes the drone away from the axis, so a ring through the drone,
+    // or narrower than the wind's drift, would push it off the site (docs/deviations.md).
+    const double r_min = params_.min_funnel_radius_m;
+    const double ratio = params_.funnel_ring_ratio;
+    const double l_ring = ratio * ratio * record.p_site_D.head<2>().squaredNorm();
     dcbf_params_ = SwitchDescendingParams(
-        record.p_site_D, K3, std::max(r_min * r_min, kMinSwitchingSquaredDistance_m2));
+        record.p_site_D, K3, std::max({l_ring, r_min * r_min, kMinSwitchingSquaredDistance_m2}));
     descending_barrier_->SetSwitchingParams(dcbf_params_);
   }
   if (next.phase == MissionPhase::kTouchdown || next.phase == MissionPhase::kFailsafe) {

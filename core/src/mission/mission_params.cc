@@ -45,6 +45,7 @@ std::string ValidateNumbers(const MissionParams& p) {
       .InRange("alpha_d", p.alpha_d, 0.0, 1e3)
       .InRange("landing_region_tolerance_m", p.landing_region_tolerance_m, 0.0, 1.0)
       .InRange("min_funnel_radius_m", p.min_funnel_radius_m, 0.0, 10.0)
+      .InRange("funnel_ring_ratio", p.funnel_ring_ratio, 1.0, 10.0)
       .InRange("funnel_abort_ratio", p.funnel_abort_ratio, 1.0, 100.0)
       .InRange("funnel_abort_delay_s", p.funnel_abort_delay_s, 0.0, 10.0)
       .InRange("touchdown_speed_mps", p.touchdown_speed_mps, 0.01, 2.0)

@@ -53,6 +53,7 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.Vector("K_nominal_per_s", p->K_nominal);
   f.Number("landing_region_tolerance_m", &p->landing_region_tolerance_m);
   f.Number("min_funnel_radius_m", &p->min_funnel_radius_m);
+  f.Number("funnel_ring_ratio", &p->funnel_ring_ratio);
   f.Number("funnel_abort_ratio", &p->funnel_abort_ratio);
   f.Number("funnel_abort_delay_s", &p->funnel_abort_delay_s);
   f.Number("touchdown_speed_mps", &p->touchdown_speed_mps);

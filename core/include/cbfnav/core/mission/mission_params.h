@@ -112,7 +112,13 @@ struct MissionParams {
   double landing_region_tolerance_m = 0.02;
   /// The landing funnel's ring radius 1/sqrt(K1) is at least this, m (eq. K1_K2 with
   /// l >= r^2): twice the focus ball, so the drone starts its descent well inside the ring.
+  /// Approaching's too: a return to a base seen nearly below would get a ring of centimetres.
   double min_funnel_radius_m = 0.2;
+  /// The funnel's ring is put at this many times the switching state's radius (eq. K1_K2 with
+  /// l -> ratio^2 l; 1: the paper's rule, the ring through the drone). With the drone on the
+  /// ring's crest, h_d = 0 and a gust's outward push puts it on the outer slope, where the DCBF
+  /// lets it descend only while moving away from the axis (docs/deviations.md).
+  double funnel_ring_ratio = 1.25;
   /// Landing aborts to approaching beyond this many ring radii from the axis ...
   double funnel_abort_ratio = 1.25;
   /// ... seen for this long, s: one wrong detection that slips through the navigator's gate
