@@ -158,7 +158,7 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
                              const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
                              const Eigen::Vector3d& barrier_argument,
                              const BarrierContext& context, double alpha, double h_margin,
-                             double disturbance_mps, std::optional<double> h_outside_safe_set) {
+                             double disturbance_mps, bool outside_safe_set) {
   command_.u_nom = u_nom;
   command_.pose_loss = LossResponse(pose, t_s);
   command_.pose_trusted = command_.pose_loss == PoseLossResponse::kNone ||
@@ -176,10 +176,6 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
                      : Eigen::Vector3d::Zero();
     return;
   }
-  if (h_outside_safe_set.has_value()) {
-    FlyNominalOutsideSafeSet(u_nom, *h_outside_safe_set);
-    return;
-  }
   FilterRequest request;
   request.barrier = &barrier;
   request.extra_rows = extra_rows_;
@@ -192,7 +188,8 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
   request.u_lo = -params_.v_max_mps;
   request.u_lo.z() = -max_climb_mps;
   request.u_hi = params_.v_max_mps;
-  filter_->Filter(request, &command_.filter);
+  SafetyFilter& filter = outside_safe_set ? static_cast<SafetyFilter&>(passthrough_) : *filter_;
+  filter.Filter(request, &command_.filter);
   // The tilt-predicted rows are a prediction, not a barrier: when they and the barrier's rows
   // cannot all hold in the box, the filter would hold, and stopping is itself a change of
   // command that tilts the drone. So the step is filtered again without them.
@@ -203,27 +200,6 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
     command_.predicted_rows_dropped = true;
   }
   command_.u = command_.filter.u;
-}
-
-void Mission::FlyNominalOutsideSafeSet(const Eigen::Vector3d& u_nom, double h) {
-  Eigen::Vector3d u_lo = -params_.v_max_mps;
-  u_lo.z() = -MaxClimbSpeed(altitude_m_);
-  command_.u = u_nom.cwiseMax(u_lo).cwiseMin(params_.v_max_mps);
-  // No filter was asked: the log keeps the barrier's value and says the command is unfiltered.
-  FilterResult& f = command_.filter;
-  f.u = command_.u;
-  f.status = FilterStatus::kUnfiltered;
-  f.h = h;
-  f.constraint_row.setZero();
-  f.bound = f.enforced_bound = f.margin = 0.0;
-  f.rows.clear();
-  f.row_tolerance = 0.0;
-  f.qp_status = solvers::QpStatus::kNotSolved;
-  f.iterations = 0;
-  f.solve_time_s = 0.0;
-  f.solver_id = {};
-  f.fallback_used = false;
-  f.message.clear();
 }
 
 void Mission::Command(const MissionObservation& obs) {
@@ -266,18 +242,18 @@ void Mission::Command(const MissionObservation& obs) {
       // holds the base's origin only with the camera right above it. There the relaxed filter
       // would fly the box's corner that raises h fastest, against the centring that keeps the
       // base under the drone, and a gust then carries the base out of view a few centimetres
-      // up. So while h < 0 take-off flies its nominal climb, unfiltered, and wherever h >= 0 the
-      // filter keeps it (docs/deviations.md). Take-off's barrier has one row
+      // up. So while h < 0 take-off flies its nominal climb (the passthrough), and wherever
+      // h >= 0 the filter keeps it (docs/deviations.md). Take-off's barrier has one row
       // (MakeTakeOffBarrier).
-      std::optional<double> h_outside;
+      bool outside_safe_set = false;
       if (!ascending && base_known) {
         barrier.EvaluateRows(p_D_W, context, &takeoff_rows_);
-        if (takeoff_rows_.rows[0].h < 0.0) h_outside = takeoff_rows_.rows[0].h;
+        outside_safe_set = takeoff_rows_.rows[0].h < 0.0;
       }
       CommandInFrame(obs.base, obs.t_s, u_nom, barrier, p_D_W, context,
                      params_.alpha_v,
                      ascending ? TiltMargin(obs.t_s) : 0.0,
-                     ascending ? DisturbanceBound(obs.t_s) : 0.0, h_outside);
+                     ascending ? DisturbanceBound(obs.t_s) : 0.0, outside_safe_set);
       // Before the base is first seen, take-off climbs blind: going up is how it gets seen.
       if (phase_ == MissionPhase::kTakeOff && !command_.pose_trusted) {
         command_.u = Eigen::Vector3d(0.0, 0.0, -MaxClimbSpeed(altitude_m_));

@@ -9,6 +9,7 @@
 
 #include "cbfnav/core/barriers/barrier_function.h"
 #include "cbfnav/core/barriers/descending_cbf.h"
+#include "cbfnav/core/filters/passthrough_filter.h"
 #include "cbfnav/core/filters/safety_filter.h"
 #include "cbfnav/core/frames/relative_pose.h"
 #include "cbfnav/core/mission/mission_guards.h"
@@ -164,16 +165,13 @@ class Mission {
   bool TrackerSettled(const MissionObservation& observation);
   void Enter(const PhaseTransition& next, const MissionObservation& observation);
   void Command(const MissionObservation& observation);
-  /// Flies u_nom clipped to the box (the ceiling's climb bound included), logged unfiltered
-  /// with the barrier's value h: take-off's answer while its barrier is below zero.
-  void FlyNominalOutsideSafeSet(const Eigen::Vector3d& u_nom, double h);
-  /// The pose-loss policy, then (pose trusted) the filter; with h_outside_safe_set the nominal,
-  /// unfiltered (FlyNominalOutsideSafeSet).
+  /// The pose-loss policy, then (pose trusted) the filter; outside_safe_set: the passthrough
+  /// instead, the nominal clipped to the box (take-off while its barrier is below zero).
   void CommandInFrame(const std::optional<StampedFramePose>& pose, double t_s,
                       const Eigen::Vector3d& u_nom, const BarrierFunction& barrier,
                       const Eigen::Vector3d& barrier_argument, const BarrierContext& context,
                       double alpha, double h_margin, double disturbance_mps,
-                      std::optional<double> h_outside_safe_set = std::nullopt);
+                      bool outside_safe_set = false);
   /// The robust margins' running estimates (RobustMarginParams), updated every step.
   void TrackMargins(const MissionObservation& observation);
   /// The robust condition's h margin m and disturbance bound delta at t_s; 0 when it is off.
@@ -213,6 +211,7 @@ class Mission {
   std::unique_ptr<BarrierFunction> tilt_image_;  // the tilt-predicted rows' barrier, or null
   BarrierRows tilt_rows_;          // its rows at the attitude now
   BarrierRows takeoff_rows_;       // the take-off barrier's row, to see if it holds
+  PassthroughFilter passthrough_;  // take-off's filter while that row is below zero
   int predicted_rows_ = 0;         // how many of extra_rows_, at its end, are tilt-predicted
   std::unique_ptr<BarrierFunction> descending_barrier_;  // approaching and landing
   DescendingCbfParams dcbf_params_;  // the switching rule's gains, handed to descending_barrier_
