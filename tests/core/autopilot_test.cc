@@ -95,6 +95,83 @@ TEST(Autopilot, StandsStillWhileItAlignsOnTheGround) {
   EXPECT_GT(autopilot.output().rotor_speed_radps.minCoeff(), 0.0);
 }
 
+// Params whose drone stands on the base at (0.1, -0.05) m, 0.2 m above the pad, heading 0.2 rad.
+AutopilotParams StandingOnTheBase() {
+  AutopilotParams p;
+  p.start_on_base.enabled = true;
+  p.start_on_base.p_W_D_m = {0.1, -0.05, -0.2};
+  p.start_on_base.yaw_rad = 0.2;
+  return p;
+}
+
+// LevelAtRest, with the flight controller's heading at yaw_N in its own frame N.
+ImuSample LevelAtRestHeading(double t, double yaw_N) {
+  ImuSample s = LevelAtRest(t);
+  s.q_N_D = Eigen::Quaterniond(YawRotation(yaw_N));
+  return s;
+}
+
+TEST(Autopilot, AtTheEndOfTheAlignmentItAssumesItsPlaceOnAnUnseenBase) {
+  // GIVEN a drone told where it stands on the base, whose flight controller says heading 0.7 rad
+  Autopilot autopilot(StandingOnTheBase(), MakeSafetyFilter("cbf_qp"));
+  for (int k = 0; k < 2000; ++k) {
+    autopilot.OnImu(LevelAtRestHeading(0.001 * k, 0.7));
+    // WHEN the markers are not seen THEN there is no base while it aligns
+    ASSERT_FALSE(autopilot.navigator().Frame(RobotFrame::kBase).has_value()) << k;
+  }
+  // and when the alignment ends the base is where the drone was put: p_W_D, and R_W^N's heading
+  // 0.2 - 0.7 = -0.5 rad
+  autopilot.OnImu(LevelAtRestHeading(2.0, 0.7));
+  const auto base = autopilot.navigator().Frame(RobotFrame::kBase);
+  ASSERT_TRUE(base.has_value());
+  EXPECT_FALSE(base->from_markers);
+  EXPECT_NEAR((base->pose.p_F_D() - Eigen::Vector3d(0.1, -0.05, -0.2)).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(*autopilot.navigator().HeadingOffset(RobotFrame::kBase), -0.5, 1e-9);
+  EXPECT_NEAR(HeadingOf(autopilot.navigator().StateIn(RobotFrame::kBase).R_i_D()), 0.2, 1e-9);
+  // and take-off flies on it, centring toward the base's axis (x < 0, y > 0 in W) as it climbs
+  autopilot.Step(2.0, 0.001);
+  const MissionCommand& c = autopilot.mission_command();
+  EXPECT_TRUE(c.pose_trusted);
+  EXPECT_LT(autopilot.output().v_des_i.x(), 0.0);
+  EXPECT_GT(autopilot.output().v_des_i.y(), 0.0);
+  EXPECT_LT(autopilot.output().v_des_i.z(), 0.0);
+}
+
+TEST(Autopilot, WithoutItsPlaceOrWithTheBaseSeenItAssumesNothing) {
+  // GIVEN the start on the base off THEN after the alignment there is still no base
+  AutopilotParams off = StandingOnTheBase();
+  off.start_on_base.enabled = false;
+  Autopilot blind(off, MakeSafetyFilter("cbf_qp"));
+  for (int k = 0; k <= 2000; ++k) blind.OnImu(LevelAtRest(0.001 * k));
+  EXPECT_FALSE(blind.navigator().Frame(RobotFrame::kBase).has_value());
+  // GIVEN it on, and a marker pose of the base at (0.3, 0, -0.2) while aligning
+  Autopilot seen(StandingOnTheBase(), MakeSafetyFilter("cbf_qp"));
+  for (int k = 0; k <= 2000; ++k) {
+    seen.OnImu(LevelAtRest(0.001 * k));
+    if (k == 1000) {
+      RelativePoseMeasurement m;
+      m.stamp_s = 1.0;
+      m.base.valid = true;
+      m.base.p_D_F = {-0.3, 0.0, 0.2};
+      seen.OnPose(m);
+    }
+  }
+  // THEN the base is the markers', not the assumed place
+  const auto base = seen.navigator().Frame(RobotFrame::kBase);
+  ASSERT_TRUE(base.has_value());
+  EXPECT_TRUE(base->from_markers);
+  EXPECT_NEAR(base->pose.p_F_D().x(), 0.3, 1e-3);
+}
+
+TEST(Autopilot, RefusesABadStartOnTheBase) {
+  AutopilotParams p = StandingOnTheBase();
+  p.start_on_base.position_sigma_m = 0.0;
+  EXPECT_THAT(p.Validate(), ::testing::HasSubstr("start_on_base.position_sigma_m = 0"));
+  p.start_on_base.position_sigma_m = 0.05;
+  p.start_on_base.p_W_D_m.x() = std::nan("");
+  EXPECT_THAT(p.Validate(), ::testing::HasSubstr("start_on_base.p_W_D_m"));
+}
+
 TEST(Autopilot, BrokenSensorDataNeverReachesTheMotors) {
   Autopilot autopilot(NoAlignment(), MakeSafetyFilter("cbf_qp"));
   for (int k = 0; k < 200; ++k) {

@@ -807,6 +807,26 @@ TEST_F(MissionTest, ABaseSeenOnceLiftsTheBlindCeiling) {
   EXPECT_LT(c.u.z(), 0.0);
 }
 
+TEST_F(MissionTest, AnAssumedBaseIsFlownOnButKeepsTheBlindCeiling) {
+  const MissionParams& p = mission_.params();
+  // GIVEN the base's frame only assumed (the drone's place on the base, not a marker), 0.4 m
+  // above it and 0.05 m off its axis along x
+  MissionObservation obs = At(0.0, {0.05, 0.0, -0.4});
+  obs.base->from_markers = false;
+  // THEN take-off flies on it: the centring pulls back toward the axis (u_x < 0) while it climbs
+  const MissionCommand& centring = mission_.Step(obs);
+  EXPECT_TRUE(centring.pose_trusted);
+  EXPECT_LT(centring.u.x(), 0.0);
+  EXPECT_LT(centring.u.z(), 0.0);
+  // WHEN the assumed pose nears the blind ceiling (within 5 cm of 1 m)
+  obs = At(1.0, {0.0, 0.0, -(p.blind_takeoff_ceiling_m - 0.03)});
+  obs.base->from_markers = false;
+  // THEN, the base never seen, the failsafe descends in place as for a blind take-off
+  const MissionCommand& c = mission_.Step(obs);
+  EXPECT_EQ(c.phase, MissionPhase::kFailsafe);
+  EXPECT_TRUE(mission_.failsafe_engaged());
+}
+
 TEST(BlindTakeOff, WithoutTheBlindCeilingTheTakeOffClimbsBlindToTheCeiling) {
   // GIVEN blind_takeoff_ceiling_m off (negative), no base seen yet, and the IMU's climb at
   // max_altitude_m

@@ -61,6 +61,41 @@ TEST(RelativeNavigator, AlignsTheImuFrameWithTheTargetByHeading) {
   EXPECT_FALSE(nav.Frame(RobotFrame::kBase).has_value());
 }
 
+TEST(RelativeNavigator, AnAssumedFrameIsFlownOnButNotReportedAsSeenUntilAMarkerPose) {
+  RelativeNavigator nav;
+  FramePose assumed = Seen({0.1, -0.05, -0.2}, 0.3);
+  assumed.covariance.topLeftCorner<3, 3>().diagonal().setConstant(0.05 * 0.05);
+  // GIVEN no IMU sample yet THEN nothing can be assumed
+  EXPECT_FALSE(nav.AssumeFrame(RobotFrame::kBase, assumed, 0.0));
+  nav.AddImu(Imu(0.0, 0.0, Eigen::Vector3d::Zero()));
+  nav.AddImu(Imu(0.001, 0.0, Eigen::Vector3d::Zero()));
+  // nor from the future
+  EXPECT_FALSE(nav.AssumeFrame(RobotFrame::kBase, assumed, 0.002));
+  // WHEN the base is assumed at the newest sample
+  ASSERT_TRUE(nav.AssumeFrame(RobotFrame::kBase, assumed, 0.001));
+  // THEN it is the base's pose, with the assumed uncertainty (0.05 m with the navigator's floor
+  // of 5 mm and the tilt's 0.01 rad times the 0.229 m range), but not from the markers
+  const auto base = nav.Frame(RobotFrame::kBase);
+  ASSERT_TRUE(base.has_value());
+  EXPECT_FALSE(base->from_markers);
+  EXPECT_NEAR((base->pose.p_F_D() - Eigen::Vector3d(0.1, -0.05, -0.2)).norm(), 0.0, 1e-9);
+  const double range = Eigen::Vector3d(0.1, -0.05, -0.2).norm();
+  EXPECT_NEAR(base->position_sigma_m,
+              std::sqrt(0.05 * 0.05 + 0.005 * 0.005 + std::pow(0.01 * range, 2)), 1e-6);
+  EXPECT_NEAR(*nav.HeadingOffset(RobotFrame::kBase), 0.3, 1e-9);  // yaw 0.3 in W, 0 in N
+  // and a second assumption does not replace it
+  EXPECT_FALSE(nav.AssumeFrame(RobotFrame::kBase, Seen({0.0, 0.0, -0.2}, 0.0), 0.001));
+  // WHEN a marker pose of the base is fused
+  nav.AddImu(Imu(0.002, 0.0, Eigen::Vector3d::Zero()));
+  RelativePoseMeasurement m;
+  m.stamp_s = 0.002;
+  m.base = Seen({0.12, -0.04, -0.2}, 0.3);
+  ASSERT_TRUE(nav.AddPose(m));
+  // THEN the frame is seen, and the estimate moved to the marker's (its 5 mm against 50 mm)
+  EXPECT_TRUE(nav.Frame(RobotFrame::kBase)->from_markers);
+  EXPECT_NEAR(nav.Frame(RobotFrame::kBase)->pose.p_F_D().x(), 0.12, 1e-3);
+}
+
 TEST(RelativeNavigator, PropagatesALatePoseWithTheImuVelocity) {
   // A pose taken at t = 0 arrives at t = 0.05 s; meanwhile the drone flew 1 m/s along X_N = X_T.
   RelativeNavigator nav;

@@ -81,6 +81,9 @@ TEST(SampleScenarioTest, IsReproducibleAndWithinTheRanges) {
     EXPECT_LE(a.target_offset_W_m.norm(), c.spec.target_offset_m);
     EXPECT_LE(std::abs(a.target_yaw_offset_rad), c.spec.target_yaw_offset_rad);
     EXPECT_LE((a.start_xy_W_m - c.base.start_xy_W_m).norm(), c.spec.start_offset_m);
+    // The drawn offset is the operator's placing error: the navigator is told the nominal place
+    EXPECT_EQ(s.start_xy_W_m, a.start_xy_W_m);
+    EXPECT_EQ(s.autopilot.start_on_base.p_W_D_m.head<2>(), c.base.start_xy_W_m);
     // The scenario carries what was sampled.
     EXPECT_DOUBLE_EQ(s.sim.plant.mass_kg, c.base.sim.plant.mass_kg * a.mass_scale);
     EXPECT_DOUBLE_EQ(s.sim.wind.mean_speed_mps, a.wind_speed_mps);

@@ -129,6 +129,27 @@ TEST(MissionConfig, TheFunnelsRingRatioIsReadAndChecked) {
               HasSubstr("funnel_ring_ratio"));
 }
 
+TEST(MissionConfig, TheStartOnTheBaseIsTheStartsPlaceAndIsReadAndChecked) {
+  const auto autopilot = [](const std::string& yaml) {
+    return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir).autopilot;
+  };
+  // On by default, at start.xy_W_m and start.yaw_deg, the body's origin the x500's 0.2 m of
+  // landing gear above the pad (z-down: -0.2)
+  const core::AutopilotParams p =
+      autopilot("start: {xy_W_m: [0.05, -0.02], yaw_deg: 90}\n"
+                "autopilot: {start_on_base: {position_sigma_m: 0.03, heading_sigma_deg: 10}}\n");
+  EXPECT_TRUE(p.start_on_base.enabled);
+  EXPECT_EQ(p.start_on_base.p_W_D_m, Eigen::Vector3d(0.05, -0.02, -0.2));
+  EXPECT_NEAR(p.start_on_base.yaw_rad, std::numbers::pi / 2.0, 1e-12);
+  EXPECT_EQ(p.start_on_base.position_sigma_m, 0.03);
+  EXPECT_NEAR(p.start_on_base.heading_sigma_rad, 10.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_FALSE(autopilot("autopilot: {start_on_base: {enabled: false}}\n").start_on_base.enabled);
+  EXPECT_THAT(MissionConfigError("autopilot: {start_on_base: {position_sigma_m: 0}}"),
+              HasSubstr("start_on_base.position_sigma_m = 0"));
+  EXPECT_THAT(MissionConfigError("autopilot: {start_on_base: {place: 1}}"),
+              HasSubstr("autopilot.start_on_base.place: unknown key"));
+}
+
 TEST(MissionConfig, TheBarometerIsReadAndChecked) {
   const auto imu = [](const std::string& yaml) {
     return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir).sim.imu;

@@ -50,16 +50,17 @@ void ExpectLandedLikeThePaper(const MissionResult& r) {
   ASSERT_EQ(r.switches.size(), std::size(expected));
   for (std::size_t i = 0; i < r.switches.size(); ++i) EXPECT_EQ(r.switches[i].to, expected[i]);
   // The switch to T (setting 1: W turned by 90 degrees) adds no lurch: in the 3 s after it the
-  // true horizontal speed stays below its peak of the ascent's last 3 s. Before the tracker's
-  // wind estimate was turned with the frame it reached 0.34 m/s in setting 1 (the ascent's 0.24).
+  // true horizontal speed stays below 0.3 m/s, the box's corner (0.14 m/s) and the tracking
+  // error of a command that turns. Before the tracker's wind estimate was turned with the frame
+  // it reached 0.34 m/s in setting 1 (the ascent's 0.24). (A comparison with the ascent's last
+  // 3 s depended on whether the ascent's last turn fell before the switch or after it.)
   const double t_switch = r.switches[1].t_s;
-  double before_mps = 0.0, after_mps = 0.0;
+  double after_mps = 0.0;
   for (const TrajectoryRow& row : r.rows) {
     const double speed = row.v_W_true.head<2>().norm();
-    if (row.t_s > t_switch - 3.0 && row.t_s < t_switch) before_mps = std::max(before_mps, speed);
     if (row.t_s >= t_switch && row.t_s < t_switch + 3.0) after_mps = std::max(after_mps, speed);
   }
-  EXPECT_LT(after_mps, before_mps) << "at the switch to approaching, t = " << t_switch << " s";
+  EXPECT_LT(after_mps, 0.3) << "at the switch to approaching, t = " << t_switch << " s";
   // The approach switch sets K3 = the focus altitude, the landing switch the landing altitude.
   EXPECT_EQ(r.switches[1].dcbf.K3, 1.75);
   EXPECT_EQ(r.switches[2].dcbf.K3, 0.35);
@@ -139,6 +140,10 @@ TEST(CameraSensingFlight, RenderingOnlyTheSearchedRegionsFliesTheSameFlight) {
 TEST(CameraSensingFlight, TheCameraSearchesLittleOnTheGroundAndEveryFrameOnceAirborne) {
   MissionScenario s = Setting("setting1", Sensing::kCamera, "analytic");
   s.max_time_s = 7.0;
+  // The take-off straight up: centring on the assumed start moves the drone sideways while it
+  // is low, tilted, with a foot still on the pad after the body has risen (and with a foot on
+  // the pad the base is not sought), so "airborne" would need the contact model's word.
+  s.autopilot.start_on_base.enabled = false;
   struct Seen {
     double t_s;
     bool full, posed;

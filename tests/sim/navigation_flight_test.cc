@@ -224,10 +224,15 @@ NeesStats FlightNees(std::uint64_t first_seed, std::uint64_t last_seed,
   return out;
 }
 
-// The 95 % two-sided interval of the average of n independent chi-square(dof) samples:
-// chi-square(dof n) / n.
-std::pair<double, double> NeesInterval(double dof, int samples) {
-  const double n = samples;
+// The 95 % two-sided interval of the average of n chi-square(dof) samples: chi-square(dof n) / n
+// with n the effective number of samples. Samples kDecimation steps apart are not independent
+// (the whitened errors still correlate at about 0.4 after 2 s); for Gaussian errors whose
+// components correlate at rho, their squares correlate at rho^2, and an AR(1) sequence of
+// correlation r carries as much about its mean as n (1 - r) / (1 + r) independent samples.
+std::pair<double, double> NeesInterval(double dof, const NeesStats& stats) {
+  const double rho = std::clamp(Autocorrelation(stats.whitened, kDecimation), 0.0, 0.95);
+  const double r = rho * rho;
+  const double n = std::max(1.0, stats.samples * (1.0 - r) / (1.0 + r));
   return {ChiSquareQuantile(dof * n, -1.959964) / n, ChiSquareQuantile(dof * n, 1.959964) / n};
 }
 
@@ -247,11 +252,11 @@ TEST(NavigationFlight, DISABLED_NeesIsConsistentOnThePaperSettings) {
   // THEN the time-averaged NEES of [position; velocity] (6 degrees of freedom) lies in the 95 %
   // two-sided interval of chi-square(6 N) / N over the N decimated samples
   ASSERT_GT(stats.samples, 100);
-  const auto [lo, hi] = NeesInterval(6.0, stats.samples);
+  const auto [lo, hi] = NeesInterval(6.0, stats);
   EXPECT_GT(stats.nees, lo);
   EXPECT_LT(stats.nees, hi);
   // and the position uncertainty the mission reads does not understate the error
-  EXPECT_LT(stats.sigma_ratio, NeesInterval(3.0, stats.samples).second / 3.0);
+  EXPECT_LT(stats.sigma_ratio, NeesInterval(3.0, stats).second / 3.0);
 }
 
 TEST(NavigationFlight, ThePositionFlownOnIsNotOverconfident) {
@@ -261,7 +266,7 @@ TEST(NavigationFlight, ThePositionFlownOnIsNotOverconfident) {
   // THEN the position in the frame flown, against the covariance the navigator reports with the
   // pose (position and attitude), is within its error bars: the position NEES (3 degrees of
   // freedom) is not above its 95 % interval (1.69 measured: conservative, below it)
-  EXPECT_LT(stats.nees_position, NeesInterval(3.0, stats.samples).second);
+  EXPECT_LT(stats.nees_position, NeesInterval(3.0, stats).second);
   // and the samples 2 s apart are nearly independent
   EXPECT_LT(Autocorrelation(stats.whitened, kDecimation), 0.25);
 }
@@ -279,8 +284,9 @@ TEST(NavigationFlight, VelocityIsConsistentWithTheTiltWanderInTheFiltersNoise) {
     density = std::hypot(density, wander);
   });
   ASSERT_GT(stats.samples, 50);
-  // THEN the velocity's NEES (3 degrees of freedom) lies in its 95 % interval (3.11 measured)
-  const auto [lo, hi] = NeesInterval(3.0, stats.samples);
+  // THEN the velocity's NEES (3 degrees of freedom) lies in its 95 % interval (3.14 measured; the
+  // samples correlate at 0.46, so 163 of them count as 106: [2.55, 3.48])
+  const auto [lo, hi] = NeesInterval(3.0, stats);
   EXPECT_GT(stats.nees_velocity, lo);
   EXPECT_LT(stats.nees_velocity, hi);
 }
@@ -298,7 +304,7 @@ TEST(NavigationFlight, WithAPerfectImuTheFilterIsNotOverconfident) {
   const NeesStats stats = FlightNees(11, 14, WithoutImuErrors);
   ASSERT_GT(stats.samples, 50);
   // 2.20 measured: conservative (the measurement noise floors and the tilt allowance)
-  EXPECT_LT(stats.nees, NeesInterval(6.0, stats.samples).second);
+  EXPECT_LT(stats.nees, NeesInterval(6.0, stats).second);
 }
 
 // A tool, not a check: prints the NEES with the IMU's errors removed in turn, the table in

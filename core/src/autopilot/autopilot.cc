@@ -27,7 +27,19 @@ RobotFrame FrameOf(VelocityFrame frame) {
 
 }  // namespace
 
+std::string StartOnBase::Validate() const {
+  return config::ParamCheck()
+      .Finite("start_on_base.p_W_D_m", p_W_D_m)
+      .InRange("start_on_base.yaw_rad", yaw_rad, -7.0, 7.0)
+      .InRange("start_on_base.position_sigma_m", position_sigma_m, 1e-3, 1.0)
+      .InRange("start_on_base.heading_sigma_rad", heading_sigma_rad, 1e-3, 1.0)
+      .message();
+}
+
 std::string AutopilotParams::Validate() const {
+  if (start_on_base.enabled) {
+    if (std::string why = start_on_base.Validate(); !why.empty()) return why;
+  }
   return config::ParamCheck()
       .InRange("position_rate_hz", position_rate_hz, 1.0, 1e4)
       .InRange("body_frame_time_constant_s", body_frame_time_constant_s, 0.0, 60.0)
@@ -56,6 +68,7 @@ void Autopilot::Reset() {
   next_position_s_ = 0.0;
   started_ = false;
   first_imu_s_.reset();
+  aligned_ = false;
   has_last_rotor_speed_ = false;
 }
 
@@ -139,7 +152,28 @@ void Autopilot::OnImu(const ImuSample& imu) {
   if (!first_imu_s_.has_value() && std::isfinite(imu.stamp_s)) first_imu_s_ = imu.stamp_s;
   const bool aligning =
       first_imu_s_.has_value() && imu.stamp_s < *first_imu_s_ + params_.ground_alignment_s;
-  navigator_.AddImu(imu, aligning);
+  if (!navigator_.AddImu(imu, aligning) || aligning || aligned_) return;
+  aligned_ = true;
+  if (params_.start_on_base.enabled && !navigator_.Frame(RobotFrame::kBase).has_value()) {
+    AssumeStartOnBase(imu);
+  }
+}
+
+void Autopilot::AssumeStartOnBase(const ImuSample& imu) {
+  // The flight controller's roll and pitch (the pad may not be level), the configured heading:
+  // R_W^D = Rz(yaw) Rz(-heading_N) R_N^D.
+  const StartOnBase& start = params_.start_on_base;
+  const Eigen::Matrix3d R_N_D = imu.q_N_D.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_W_D =
+      YawRotation(start.yaw_rad) * YawRotation(-HeadingOf(R_N_D)) * R_N_D;
+  FramePose pose;
+  pose.valid = true;
+  pose.q_D_F = Eigen::Quaterniond(R_W_D.transpose());
+  pose.p_D_F = -R_W_D.transpose() * start.p_W_D_m;
+  pose.covariance.topLeftCorner<3, 3>().diagonal().setConstant(start.position_sigma_m *
+                                                               start.position_sigma_m);
+  pose.covariance(5, 5) = start.heading_sigma_rad * start.heading_sigma_rad;
+  navigator_.AssumeFrame(RobotFrame::kBase, pose, imu.stamp_s);
 }
 
 const AutopilotOutput& Autopilot::Step(double t_s, double dt_s) noexcept {

@@ -118,7 +118,8 @@ void Mission::Enter(const PhaseTransition& next, const MissionObservation& obs) 
 
 const MissionCommand& Mission::Step(const MissionObservation& obs) {
   try {
-    base_seen_ = base_seen_ || (obs.base.has_value() && obs.base->pose.valid);
+    base_seen_ = base_seen_ || (obs.base.has_value() && obs.base->pose.valid &&
+                                obs.base->from_markers);
     altitude_m_ = FlownAltitude(obs);
     TrackMargins(obs);
     const MissionGuardValues guards = EvaluateGuards(obs);

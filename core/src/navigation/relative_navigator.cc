@@ -163,8 +163,17 @@ RelativeNavigator::Fusion RelativeNavigator::Update(int f, const FramePose& pose
   }
   track.consecutive_rejections = 0;
   track.seen = true;
+  track.measured = true;
   track.stamp_s = stamp_s;
   return Fusion::kFused;
+}
+
+bool RelativeNavigator::AssumeFrame(RobotFrame frame, const FramePose& pose_D_F, double stamp_s) {
+  const int f = IndexOf(frame);
+  if (tracks_[f].seen || size_ == 0 || stamp_s > history_[newest_].stamp_s) return false;
+  if (Update(f, pose_D_F, stamp_s) != Fusion::kFused) return false;
+  tracks_[f].measured = false;
+  return true;
 }
 
 bool RelativeNavigator::AddPose(const RelativePoseMeasurement& m) {
@@ -197,6 +206,7 @@ std::optional<StampedFramePose> RelativeNavigator::Frame(RobotFrame frame) const
   StampedFramePose out;
   out.stamp_s = tracks_[f].stamp_s;
   out.pose.valid = true;
+  out.from_markers = tracks_[f].measured;
   out.pose.q_D_F = Eigen::Quaterniond(R_D_F);
   out.pose.p_D_F = -R_D_N * filter_.y_N(f);
   const Eigen::Matrix3d P_y = filter_.position_covariance(f);

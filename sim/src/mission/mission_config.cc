@@ -127,6 +127,11 @@ void ReadAutopilot(config::YamlFields f, core::AutopilotParams* p) {
   f.Number("max_yaw_rate_deg_s", &yaw_rate_deg_s);
   p->max_yaw_rate_radps = yaw_rate_deg_s * kRadPerDeg;
   f.Number("ground_alignment_s", &p->ground_alignment_s);
+  config::YamlFields start = f.Map("start_on_base");
+  start.Bool("enabled", &p->start_on_base.enabled);
+  start.Number("position_sigma_m", &p->start_on_base.position_sigma_m);
+  start.Degrees("heading_sigma_deg", &p->start_on_base.heading_sigma_rad, 0.0, 60.0);
+  start.RejectUnknownKeys();
   f.RejectUnknownKeys();
   f.Check(p->Validate());
 }
@@ -199,6 +204,7 @@ MissionScenario ParseMissionScenario(const std::string& yaml_text, const std::st
   top.String("name", &s.name);
   ReadMission(top.Map("mission"), &s.autopilot.mission);
   ReadController(top.Map("controller"), &s.autopilot.flight);
+  s.autopilot.start_on_base.enabled = true;  // a mission file's drone starts on its base
   ReadAutopilot(top.Map("autopilot"), &s.autopilot);
   ReadNavigation(top.Map("navigation"), &s.autopilot.navigation);
   ReadFilter(top.Map("filter"), &s);
@@ -218,6 +224,11 @@ MissionScenario ParseMissionScenario(const std::string& yaml_text, const std::st
   start.Vector("xy_W_m", s.start_xy_W_m);
   start.Degrees("yaw_deg", &s.start_yaw_rad, -360.0, 360.0);
   start.RejectUnknownKeys();
+  // The drone's place on the base as its operator put it there; a campaign's drawn offset
+  // from it (start_offset_m) is not known to the navigator.
+  s.autopilot.start_on_base.p_W_D_m = {s.start_xy_W_m.x(), s.start_xy_W_m.y(),
+                                       -QuadrotorPlant::FootDepth_m(s.sim.plant)};
+  s.autopilot.start_on_base.yaw_rad = s.start_yaw_rad;
   config::YamlFields run = top.Map("run");
   run.Number("max_time_s", &s.max_time_s);
   run.Number("settle_after_landing_s", &s.settle_after_landing_s);

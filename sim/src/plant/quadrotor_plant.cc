@@ -70,12 +70,16 @@ void QuadrotorPlant::SetExternalWrench(const Eigen::Vector3d& force_W,
 
 PlantState QuadrotorPlant::RestingState(double x_W, double y_W, double surface_z_W,
                                         double yaw_rad) const {
-  double foot_depth = 0.0;  // the lowest foot below the body origin (z-down: largest z)
-  for (const Eigen::Vector3d& foot : params_.gear.feet_D) foot_depth = std::max(foot_depth, foot.z());
   PlantState s;
-  s.p_W_D = {x_W, y_W, surface_z_W - foot_depth};
+  s.p_W_D = {x_W, y_W, surface_z_W - FootDepth_m(params_)};
   s.q_W_D = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ());
   return s;
+}
+
+double QuadrotorPlant::FootDepth_m(const QuadrotorParams& params) {
+  double depth = 0.0;
+  for (const Eigen::Vector3d& foot : params.gear.feet_D) depth = std::max(depth, foot.z());
+  return depth;
 }
 
 double QuadrotorPlant::HoverRotorSpeed_radps() const {

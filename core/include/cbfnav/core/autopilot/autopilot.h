@@ -13,6 +13,20 @@
 
 namespace cbfnav::core {
 
+/// Where the drone stands on the base before it flies: its place on the base's pad, known to
+/// the operator who put it there. A camera 0.1 m above the pad sees no whole marker, so without
+/// it the take-off climbs blind and the wind carries the drone off the base before the markers
+/// fit in the image (docs/deviations.md, "The start on the base").
+struct StartOnBase {
+  bool enabled = false;
+  Eigen::Vector3d p_W_D_m = Eigen::Vector3d::Zero();  ///< the body's origin, resting, in W
+  double yaw_rad = 0.0;                                ///< the body's heading in W
+  double position_sigma_m = 0.05;                      ///< 1 sigma per axis
+  double heading_sigma_rad = 0.087;                    ///< 1 sigma (5 degrees)
+
+  std::string Validate() const;
+};
+
 struct AutopilotParams {
   MissionParams mission;
   FlightControllerParams flight = FlightControllerParams::Tuned();
@@ -32,6 +46,11 @@ struct AutopilotParams {
   /// while the navigator fuses zero velocity (a flight controller's alignment on the ground), s:
   /// the accelerometer's bias is learned before the first marker is seen.
   double ground_alignment_s = 2.0;
+  /// If enabled and the base has not been seen when the alignment ends, the navigator starts
+  /// the base's frame from this (RelativeNavigator::AssumeFrame): the take-off then centres on
+  /// the dead-reckoned place it lifted off from until the camera sees the base, instead of
+  /// climbing blind.
+  StartOnBase start_on_base;
 
   std::string Validate() const;
 };
@@ -93,6 +112,7 @@ class Autopilot {
 
  private:
   void PositionStep(double t_s);
+  void AssumeStartOnBase(const ImuSample& imu);
 
   AutopilotParams params_;
   RelativeNavigator navigator_;
@@ -108,6 +128,7 @@ class Autopilot {
   bool has_last_rotor_speed_ = false;
   bool started_ = false;
   std::optional<double> first_imu_s_;  // the ground alignment ends ground_alignment_s after
+  bool aligned_ = false;               // the first sample after the alignment has come
 };
 
 }  // namespace cbfnav::core

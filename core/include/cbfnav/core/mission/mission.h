@@ -25,6 +25,9 @@ struct StampedFramePose {
   /// The navigator's 1-sigma uncertainty of the drone's position in the frame now, m (the
   /// largest axis): it grows while the frame is not seen.
   double position_sigma_m = 0.0;
+  /// False while the frame rests only on an assumed pose (the drone's place on the base before
+  /// the camera has seen it: AutopilotParams::start_on_base), not on a marker.
+  bool from_markers = true;
 };
 
 /// What the mission sees at one position-loop step.

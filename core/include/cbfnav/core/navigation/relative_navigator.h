@@ -60,6 +60,13 @@ class RelativeNavigator {
   /// in it was rejected (outlier, non-finite or out of order).
   bool AddPose(const RelativePoseMeasurement& measurement);
 
+  /// Starts F's track from a pose known without markers, stamped `stamp_s` (at most the newest
+  /// IMU sample's), with its covariance: where the drone stands on a robot before its camera can
+  /// see the markers. The pose is fused as a marker pose would be, but Frame() reports it
+  /// `from_markers = false` until a marker pose is fused. Ignored (false) once F has a track, or
+  /// before the first IMU sample, or when the pose is not valid and finite.
+  bool AssumeFrame(RobotFrame frame, const FramePose& pose_D_F, double stamp_s);
+
   /// F's pose in D now; none before F is first seen.
   std::optional<StampedFramePose> Frame(RobotFrame frame) const;
 
@@ -93,6 +100,7 @@ class RelativeNavigator {
   };
   struct FrameTrack {
     bool seen = false;
+    bool measured = false;  // a marker pose, not only an assumed one, has been fused
     double stamp_s = 0.0;  // of the latest accepted pose
     int consecutive_rejections = 0;
   };

@@ -43,6 +43,8 @@ class QuadrotorPlant {
   /// The state of a drone at rest with its feet on the plane z_W = surface_z_W (no sag), body
   /// origin above (x, y), level at heading yaw, rotors stopped.
   PlantState RestingState(double x_W, double y_W, double surface_z_W, double yaw_rad = 0.0) const;
+  /// How far the lowest foot is below the body's origin, m (z-down: the largest foot z).
+  static double FootDepth_m(const QuadrotorParams& params);
 
   /// The rotor speeds that hold the true weight with no drag: sqrt(m g / (4 k_f)).
   double HoverRotorSpeed_radps() const;
