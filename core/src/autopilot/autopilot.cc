@@ -154,9 +154,8 @@ void Autopilot::OnImu(const ImuSample& imu) {
       first_imu_s_.has_value() && imu.stamp_s < *first_imu_s_ + params_.ground_alignment_s;
   if (!navigator_.AddImu(imu, aligning) || aligning || aligned_) return;
   aligned_ = true;
-  if (params_.start_on_base.enabled && !navigator_.Frame(RobotFrame::kBase).has_value()) {
-    AssumeStartOnBase(imu);
-  }
+  // AssumeFrame refuses a base that already has a track (seen while aligning).
+  if (params_.start_on_base.enabled) AssumeStartOnBase(imu);
 }
 
 void Autopilot::AssumeStartOnBase(const ImuSample& imu) {
