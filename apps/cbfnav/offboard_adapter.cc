@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "cbfnav/core/control/attitude_controller.h"
 
@@ -9,7 +11,8 @@ namespace cbfnav::app {
 
 core::ImuSample ToAutopilotImu(const mavlink::px4::ImuReading& imu, const Eigen::Quaterniond& q_N_D,
                                double stamp_s, const std::optional<Eigen::Vector3d>& v_N,
-                               double v_N_sigma_mps) {
+                               double v_N_sigma_mps, const std::optional<double>& baro_height_m,
+                               double baro_sigma_m) {
   core::ImuSample sample;
   sample.stamp_s = stamp_s;
   sample.specific_force_D = imu.specific_force_D;
@@ -17,7 +20,26 @@ core::ImuSample ToAutopilotImu(const mavlink::px4::ImuReading& imu, const Eigen:
   sample.q_N_D = q_N_D;
   sample.v_N = v_N;
   sample.v_N_sigma_mps = v_N_sigma_mps;
+  sample.baro_altitude_m = baro_height_m;
+  sample.baro_sigma_m = baro_sigma_m;
   return sample;
+}
+
+BarometerZero::BarometerZero(int samples) : samples_(samples) {
+  if (samples < 1) {
+    throw std::invalid_argument("BarometerZero: samples = " + std::to_string(samples) +
+                                ", expected >= 1");
+  }
+}
+
+std::optional<double> BarometerZero::HeightAboveBoot(double pressure_altitude_m) {
+  if (!std::isfinite(pressure_altitude_m)) return std::nullopt;
+  if (!ready()) {
+    ++count_;
+    boot_altitude_m_ += (pressure_altitude_m - boot_altitude_m_) / count_;
+    return std::nullopt;
+  }
+  return pressure_altitude_m - boot_altitude_m_;
 }
 
 AttitudeSetpoint SetpointFromAutopilot(const core::Autopilot& autopilot,

@@ -15,11 +15,37 @@
 
 namespace cbfnav::app {
 
-/// PX4's IMU (HIGHRES_IMU), attitude (ATTITUDE_QUATERNION) and, when given, velocity as the
-/// autopilot's IMU sample: frame N = NED, D = FRD, so the values pass as they are.
+/// PX4's IMU (HIGHRES_IMU), attitude (ATTITUDE_QUATERNION) and, when given, velocity and the
+/// barometer's height above the boot point as the autopilot's IMU sample: frame N = NED, D = FRD,
+/// so the values pass as they are.
 core::ImuSample ToAutopilotImu(const mavlink::px4::ImuReading& imu, const Eigen::Quaterniond& q_N_D,
                                double stamp_s, const std::optional<Eigen::Vector3d>& v_N,
-                               double v_N_sigma_mps);
+                               double v_N_sigma_mps,
+                               const std::optional<double>& baro_height_m = std::nullopt,
+                               double baro_sigma_m = 0.1);
+
+/// The barometer's zero. PX4's pressure altitude is above sea level and the navigator's height is
+/// above its first IMU sample, so the mean of the first `samples` readings (on the ground, during
+/// the navigator's ground alignment) is taken as the boot altitude: averaged, because a single
+/// reading's 0.1 m of noise would stay in every height as an offset the filter believes is zero.
+class BarometerZero {
+ public:
+  /// Throws std::invalid_argument unless samples >= 1.
+  explicit BarometerZero(int samples);
+
+  /// The reading as a height above the boot point, m, up; none while the zero is being formed
+  /// or for a non-finite reading.
+  std::optional<double> HeightAboveBoot(double pressure_altitude_m);
+
+  bool ready() const { return count_ >= samples_; }
+  /// The boot altitude, m above sea level (the mean so far while forming).
+  double boot_altitude_m() const { return boot_altitude_m_; }
+
+ private:
+  int samples_;
+  int count_ = 0;
+  double boot_altitude_m_ = 0.0;  // the running mean while forming
+};
 
 /// What the autopilot asks of the vehicle this position step.
 struct AttitudeSetpoint {

@@ -121,6 +121,8 @@ int RunOffboard(const OffboardCommand& o) {
   OffboardSession session(config.offboard, o.arm, o.dry_run, log);
   VehicleClock clock(o.speed);
   Telemetry tm;
+  BarometerZero barometer_zero(config.offboard.barometer_zero_samples);
+  long barometer_fused = 0;
   OffboardFlightLog flight(scenario, *autopilot);
   const double period = 1.0 / scenario.autopilot.position_rate_hz;  // vehicle seconds
   const double max_time = o.max_time_s > 0 ? o.max_time_s : scenario.max_time_s;
@@ -158,15 +160,22 @@ int RunOffboard(const OffboardCommand& o) {
       tm.v_stamp_s = *stamp;
     } else if (const auto* h = std::get_if<mavlink::HighresImu>(&frame.message)) {
       // The navigator's IMU sample: HIGHRES_IMU's specific force and rate with the latest
-      // attitude, and the vehicle's velocity only when the config trusts it (a PX4 without GPS
-      // or flow has none worth fusing: by default the markers aid the inertial filter alone).
+      // attitude, its barometer, and the vehicle's velocity only when the config trusts it (a
+      // PX4 without GPS or flow has none worth fusing: by default the markers and the barometer
+      // aid the inertial filter alone).
       if (tm.attitude) {
         const bool velocity = config.offboard.fuse_vehicle_velocity && tm.v_ned &&
                               *stamp - tm.v_stamp_s < 0.1;
+        const px4::ImuReading reading = px4::ImuFromPx4(*h);
+        std::optional<double> baro_height_m;
+        if (config.offboard.fuse_barometer && reading.pressure_altitude_m) {
+          baro_height_m = barometer_zero.HeightAboveBoot(*reading.pressure_altitude_m);
+          if (baro_height_m) ++barometer_fused;
+        }
         autopilot->OnImu(ToAutopilotImu(
-            px4::ImuFromPx4(*h),
-            px4::InertialFromPx4(*tm.attitude, Eigen::Vector3d::Zero(), *stamp).q_N_D, *stamp,
-            velocity ? tm.v_ned : std::nullopt, config.offboard.vehicle_velocity_sigma_mps));
+            reading, px4::InertialFromPx4(*tm.attitude, Eigen::Vector3d::Zero(), *stamp).q_N_D,
+            *stamp, velocity ? tm.v_ned : std::nullopt, config.offboard.vehicle_velocity_sigma_mps,
+            baro_height_m, config.offboard.barometer_sigma_m));
         tm.imu_seen = true;
       }
     } else if (const auto* c = std::get_if<mavlink::CameraTrigger>(&frame.message)) {
@@ -300,6 +309,10 @@ int RunOffboard(const OffboardCommand& o) {
   }
   nlohmann::json summary = SummaryJson(scenario, result);
   summary["offboard"] = flight.Json(session, *link, o.speed, o.dry_run);
+  summary["offboard"]["barometer"] = {
+      {"readings_fused", barometer_fused},
+      {"boot_altitude_m",
+       barometer_zero.ready() ? nlohmann::json(barometer_zero.boot_altitude_m()) : nlohmann::json()}};
   try {
     WriteTrajectoryCsv(result, o.out + "/trajectory.csv");
     WriteSummary(summary, o.out + "/summary.json");

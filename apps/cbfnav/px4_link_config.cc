@@ -63,6 +63,10 @@ Px4LinkConfig LoadPx4LinkConfig(const std::string& path) {
   off.Bool("fuse_vehicle_velocity", &o.fuse_vehicle_velocity);
   o.vehicle_velocity_sigma_mps =
       Bounded(off, "vehicle_velocity_sigma_mps", o.vehicle_velocity_sigma_mps, 1e-4, 10.0);
+  off.Bool("fuse_barometer", &o.fuse_barometer);
+  o.barometer_sigma_m = Bounded(off, "barometer_sigma_m", o.barometer_sigma_m, 1e-3, 100.0);
+  o.barometer_zero_samples = static_cast<int>(
+      Bounded(off, "barometer_zero_samples", o.barometer_zero_samples, 1, 1000));
   off.RejectUnknownKeys();
 
   config::YamlFields veh = top.Map("vehicle");
@@ -75,6 +79,7 @@ Px4LinkConfig LoadPx4LinkConfig(const std::string& path) {
   v.imu_rate_hz = Bounded(veh, "imu_rate_hz", v.imu_rate_hz, 1.0, 1000.0);
   v.position_rate_hz = Bounded(veh, "position_rate_hz", v.position_rate_hz, 1.0, 1000.0);
   v.heading_rad = Bounded(veh, "heading_deg", 0.0, -360.0, 360.0) * std::numbers::pi / 180.0;
+  v.field_elevation_m = Bounded(veh, "field_elevation_m", v.field_elevation_m, -500.0, 9000.0);
   veh.RejectUnknownKeys();
   top.RejectUnknownKeys();
   return c;

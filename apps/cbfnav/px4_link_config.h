@@ -20,6 +20,12 @@ struct OffboardTiming {
   /// this standard deviation; off by default: the markers alone aid the inertial filter.
   bool fuse_vehicle_velocity = false;
   double vehicle_velocity_sigma_mps = 0.05;
+  /// Fuse HIGHRES_IMU's pressure altitude (the vehicle's barometer, which holds the vertical when
+  /// no marker is seen), with this standard deviation, zeroed on the mean of the first
+  /// barometer_zero_samples readings.
+  bool fuse_barometer = true;
+  double barometer_sigma_m = 0.1;
+  int barometer_zero_samples = 25;
 };
 
 /// The vehicle's parameters (`cbfnav sitl` flies them; on PX4 they are its parameters).
@@ -31,6 +37,9 @@ struct VehicleParams {
   double imu_rate_hz = 100.0;
   double position_rate_hz = 50.0;
   double heading_rad = 0.0;              ///< W's x axis from north, toward east
+  /// The field's pressure altitude above sea level, m: what the barometer reads at the boot
+  /// point (HIGHRES_IMU.pressure_alt is above sea level).
+  double field_elevation_m = 488.0;
 };
 
 /// configs/px4/x500.yaml.

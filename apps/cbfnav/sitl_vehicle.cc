@@ -262,6 +262,12 @@ void SitlVehicle::Publish(std::vector<mavlink::Message>* out) {
     h.ygyro = static_cast<float>(imu.omega_D.y());
     h.zgyro = static_cast<float>(imu.omega_D.z());
     h.fields_updated = 0x3F;  // accelerometer and gyroscope
+    if (unsent_baro_m_) {
+      // Above sea level, as PX4 publishes it; flagged only in the message after a new reading.
+      h.pressure_alt = static_cast<float>(config_.vehicle.field_elevation_m + *unsent_baro_m_);
+      h.fields_updated |= px4::kHighresImuUpdatedPressureAlt;
+      unsent_baro_m_.reset();
+    }
     out->push_back(h);
   }
 }
@@ -270,6 +276,7 @@ void SitlVehicle::Step(std::vector<mavlink::Message>* telemetry) {
   const double t = time_s();
   if (const auto sample = imu_.Poll(t, plant_)) {
     imu_sample_ = *sample;
+    if (sample->baro_altitude_m) unsent_baro_m_ = sample->baro_altitude_m;
     // What the vehicle's own loops fly on: its estimator's attitude and its gyro; and, for its
     // hold and land failsafe, the true velocity (a real PX4 without GPS or flow has none: our
     // vehicle is kinder there, docs/hardware.md).

@@ -95,6 +95,7 @@ class SitlVehicle {
   mavlink::px4::WorldInNed ned_;
   double mass_kg_ = 2.0;  // the vehicle's belief (PX4's hover thrust)
   std::optional<core::ImuSample> imu_sample_;  // the IMU's latest, as published
+  std::optional<double> unsent_baro_m_;  // the barometer's newest reading not yet published
   std::optional<core::InertialState> imu_W_;   // what the vehicle's own loops fly on, in W
   // The offboard setpoint, in W.
   std::optional<Eigen::Quaterniond> q_W_des_;

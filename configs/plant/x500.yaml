@@ -90,12 +90,12 @@ imu:                                       # the flight controller's IMU and att
     magnetometer_noise_deg: 0.57           # 0.01 rad, white
     heading_offset_deg: 20                 # N's heading from the base's x axis at the start
     heading_random_walk_deg_per_sqrt_s: 0.057  # the magnetometer heading's drift, 1e-3 rad/sqrt(s)
-  # The flight controller's barometer (HIGHRES_IMU.pressure_alt, above the boot point): off by
-  # default, so the flights match the tables in docs/ (docs/navigation.md, "The barometer").
+  # The flight controller's barometer (HIGHRES_IMU.pressure_alt, less the boot reading): the
+  # vertical when no marker is seen (docs/navigation.md, "The barometer").
   # TE MS5611 (Pixhawk 6C), data sheet DA5611-01BA03_011: 0.012 mbar RMS at its 4096
   # oversampling, about 0.1 m; the drift over a flight (weather, temperature) is ours.
   barometer:
-    enabled: false
+    enabled: true
     rate_hz: 50
     noise_m: 0.1
     bias_random_walk_m_per_sqrt_s: 0.01

@@ -17,6 +17,9 @@ offboard:                       # the companion computer (cbfnav offboard)
   command_attempts: 3
   camera_timeout_s: 0.5         # no frame this long is logged as a camera loss
   video_latency_s: 0.06         # exposure to receipt, assumed for frames that carry no tag
+  fuse_barometer: true          # HIGHRES_IMU.pressure_alt: the vertical when no marker is seen
+  barometer_sigma_m: 0.1        # its noise (TE MS5611, configs/plant/x500.yaml)
+  barometer_zero_samples: 25    # the boot altitude: the mean of this many readings, on the ground
 vehicle:                        # the vehicle's parameters (PX4's names); cbfnav sitl flies them
   offboard_loss_timeout_s: 1.0  # COM_OF_LOSS_T
   hold_before_land_s: 2.0       # failsafe: hold position (AUTO.LOITER) this long, then AUTO.LAND
@@ -25,3 +28,4 @@ vehicle:                        # the vehicle's parameters (PX4's names); cbfnav
   imu_rate_hz: 100              # HIGHRES_IMU stream
   position_rate_hz: 50          # LOCAL_POSITION_NED stream
   heading_deg: 30               # sitl: where W's x axis (the base robot's forward) points, from north
+  field_elevation_m: 488        # sitl: the barometer's altitude above sea level at the boot point

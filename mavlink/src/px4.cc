@@ -83,8 +83,14 @@ InertialSample InertialFromPx4(const AttitudeQuaternion& a, const Eigen::Vector3
 Eigen::Vector3d VelocityFromPx4(const LocalPositionNed& p) { return {p.vx, p.vy, p.vz}; }
 
 ImuReading ImuFromPx4(const HighresImu& imu) {
-  return {Eigen::Vector3d(imu.xacc, imu.yacc, imu.zacc),
-          Eigen::Vector3d(imu.xgyro, imu.ygyro, imu.zgyro)};
+  ImuReading reading{Eigen::Vector3d(imu.xacc, imu.yacc, imu.zacc),
+                     Eigen::Vector3d(imu.xgyro, imu.ygyro, imu.zgyro), std::nullopt};
+  // Only a fresh reading: PX4 repeats the last value in messages between barometer samples.
+  if ((imu.fields_updated & kHighresImuUpdatedPressureAlt) != 0 &&
+      std::isfinite(imu.pressure_alt)) {
+    reading.pressure_altitude_m = imu.pressure_alt;
+  }
+  return reading;
 }
 
 Eigen::Vector3d VelocityIncrement(const Eigen::Quaterniond& q_N_D,

@@ -33,6 +33,30 @@ TEST(OffboardAdapter, TelemetryBecomesTheAutopilotsImuSampleUnchanged) {
   EXPECT_FALSE(ToAutopilotImu(reading, q_N_D, 2.5, std::nullopt, 0.05).v_N.has_value());
 }
 
+TEST(OffboardAdapter, TheBarometerIsZeroedOnTheMeanOfItsFirstReadings) {
+  // GIVEN a field 488 m above sea level and readings of 488.1, 487.9, 488.3 m on the ground
+  BarometerZero zero(3);
+  EXPECT_FALSE(zero.HeightAboveBoot(488.1).has_value());  // forming: not fused
+  EXPECT_FALSE(zero.HeightAboveBoot(NAN).has_value());    // not counted either
+  EXPECT_FALSE(zero.HeightAboveBoot(487.9).has_value());
+  EXPECT_FALSE(zero.ready());
+  EXPECT_FALSE(zero.HeightAboveBoot(488.3).has_value());
+  EXPECT_TRUE(zero.ready());
+  // THEN the boot altitude is their mean, 488.1 m: 490.1 m is 2 m above the boot point
+  ASSERT_TRUE(zero.HeightAboveBoot(490.1).has_value());
+  EXPECT_NEAR(*zero.HeightAboveBoot(490.1), 2.0, 1e-9);
+  EXPECT_NEAR(*zero.HeightAboveBoot(487.6), -0.5, 1e-9);
+  EXPECT_FALSE(zero.HeightAboveBoot(INFINITY).has_value());
+  EXPECT_THROW(BarometerZero(0), std::invalid_argument);
+  // and the autopilot's sample carries it with its sigma
+  const core::ImuSample imu = ToAutopilotImu(mavlink::px4::ImuReading{},
+                                             Eigen::Quaterniond::Identity(), 1.0, std::nullopt,
+                                             0.05, 2.0, 0.1);
+  ASSERT_TRUE(imu.baro_altitude_m.has_value());
+  EXPECT_EQ(*imu.baro_altitude_m, 2.0);
+  EXPECT_EQ(imu.baro_sigma_m, 0.1);
+}
+
 TEST(OffboardAdapter, SetAttitudeTargetCarriesWxyzThrustAndIgnoresRates) {
   AttitudeSetpoint s = IdleSetpoint(kPi / 2);  // nose east
   s.normalized = 0.42;
@@ -77,6 +101,10 @@ TEST(VehicleFile, TheShippedFileLoadsAndBadValuesNameTheirKey) {
   EXPECT_NEAR(c.thrust.max_thrust_N, 34.194, 1e-9);
   EXPECT_EQ(c.vehicle.offboard_loss_timeout_s, 1.0);
   EXPECT_NEAR(c.vehicle.heading_rad, 30.0 * kPi / 180.0, 1e-12);
+  EXPECT_TRUE(c.offboard.fuse_barometer);
+  EXPECT_EQ(c.offboard.barometer_sigma_m, 0.1);
+  EXPECT_EQ(c.offboard.barometer_zero_samples, 25);
+  EXPECT_EQ(c.vehicle.field_elevation_m, 488.0);
   const std::string path = ::testing::TempDir() + "/bad_vehicle.yaml";
   const auto expect_error = [&](const std::string& text, const std::string& needle) {
     std::ofstream(path) << text;
@@ -94,6 +122,9 @@ TEST(VehicleFile, TheShippedFileLoadsAndBadValuesNameTheirKey) {
   expect_error("link: {}\n", "link: unknown key");
   expect_error("offboard: {command_attempts: 0}\n",
                "offboard.command_attempts = 0: expected a number in [1, 100]");
+  expect_error("offboard: {barometer_sigma_m: 0}\n",
+               "offboard.barometer_sigma_m = 0: expected a number in [0.001, 100]");
+  expect_error("offboard: {barometer_zero_samples: 0}\n", "offboard.barometer_zero_samples = 0");
   // The hover-thrust form: F_max = m g / u_h.
   std::ofstream(path) << "thrust_model: {hover_thrust: 0.5, mass_kg: 2.0}\n";
   EXPECT_NEAR(LoadPx4LinkConfig(path).thrust.max_thrust_N, 39.24, 1e-9);

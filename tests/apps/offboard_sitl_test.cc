@@ -180,6 +180,13 @@ TEST_F(OffboardSitl, BothProcessesFlySettingOneAndLandOnTheTarget) {
   // PX4 drops out of OFFBOARD below 2 Hz: the setpoints never paused that long.
   EXPECT_LT(truth["setpoints"]["interval_max_s"].get<double>(), 0.5);
   EXPECT_GT(off["frames_with_exposure_time"].get<int>(), 500);
+  // The vehicle's barometer reached the navigator: zeroed on the field's 488 m (its 0.1 m noise
+  // over 25 readings: 0.02 m), then every 50 Hz reading fused (a few in a hundred may be lost
+  // to the 100 Hz HIGHRES_IMU's timing)
+  ASSERT_TRUE(off["barometer"]["boot_altitude_m"].is_number()) << off.dump(1);
+  EXPECT_NEAR(off["barometer"]["boot_altitude_m"].get<double>(), 488.0, 0.1);
+  EXPECT_GT(off["barometer"]["readings_fused"].get<double>(),
+            0.9 * 50.0 * summary["mission_time_s"].get<double>());
   std::printf("landing error %.4f m (vehicle truth), %.4f m (offboard, merged truth)\n",
               truth["landing_error_m"].get<double>(), summary["landing_error_m"].get<double>());
   const json& latency = off["latency_exposure_to_command_s"];

@@ -786,10 +786,19 @@ TEST_F(MissionTest, ATakeOffThatNeverSeesTheBaseClimbsOnlyToTheBlindCeilingThenD
   obs.t_s = 1.0;
   obs.climb_m = p.blind_takeoff_ceiling_m - 0.03;
   const MissionCommand& c = mission_.Step(obs);
-  // THEN, still without the base, the failsafe descends in place
+  // THEN, still without the base, the failsafe descends in place, at its own speed while high
   EXPECT_EQ(c.phase, MissionPhase::kFailsafe);
   EXPECT_TRUE(mission_.failsafe_engaged());
-  EXPECT_EQ(c.u, Eigen::Vector3d(0.0, 0.0, p.touchdown_speed_mps));
+  EXPECT_EQ(c.u, Eigen::Vector3d(0.0, 0.0, p.failsafe_descent_speed_mps));
+  // and at the touchdown speed once within failsafe_slow_height_m of the start's height (the
+  // ground may be lower, by the base's height)
+  obs.t_s = 1.1;
+  obs.climb_m = p.failsafe_slow_height_m + 0.01;
+  EXPECT_EQ(mission_.Step(obs).u.z(), p.failsafe_descent_speed_mps);
+  obs.t_s = 1.2;
+  obs.climb_m = p.failsafe_slow_height_m - 0.01;
+  EXPECT_EQ(mission_.Step(obs).u.z(), p.touchdown_speed_mps);
+  EXPECT_GT(p.failsafe_descent_speed_mps, p.touchdown_speed_mps);
 }
 
 TEST_F(MissionTest, ABaseSeenOnceLiftsTheBlindCeiling) {

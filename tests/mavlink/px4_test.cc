@@ -66,6 +66,18 @@ TEST(Px4Frames, AnAccelerometerAtRestReadsMinusGravityAndIntegratesToZero) {
              {0, 0, 0.981});
 }
 
+TEST(Px4Frames, ThePressureAltitudeIsReadOnlyWhenTheMessageUpdatesIt) {
+  HighresImu imu;
+  imu.pressure_alt = 490.25f;
+  imu.fields_updated = 0x3F;  // accelerometer and gyroscope only: pressure_alt is stale
+  EXPECT_FALSE(ImuFromPx4(imu).pressure_altitude_m.has_value());
+  imu.fields_updated |= 2048;  // HIGHRES_IMU_UPDATED_PRESSURE_ALT
+  ASSERT_TRUE(ImuFromPx4(imu).pressure_altitude_m.has_value());
+  EXPECT_EQ(*ImuFromPx4(imu).pressure_altitude_m, 490.25);
+  imu.pressure_alt = NAN;
+  EXPECT_FALSE(ImuFromPx4(imu).pressure_altitude_m.has_value());
+}
+
 TEST(Px4Frames, WorldToNedIsAYawAndAnOffset) {
   // GIVEN W's x axis pointing east (heading 90 deg) and W's origin 5 m north, 1 m below home.
   WorldInNed world{kPi / 2, Eigen::Vector3d(5, 0, 1)};

@@ -1,5 +1,6 @@
 // Whole missions with injected faults (docs/faults.md): each fault gets its documented behaviour
 // and the mission still lands; never a NaN command, never the unfiltered nominal in the air.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -305,6 +306,38 @@ TEST(FaultsDemo, LandsWithAFaultOfEachKind) {
     EXPECT_GT(count, 0);
   }
   EXPECT_EQ(r.fallback_events, f.backend_failures + f.backend_timeouts);
+}
+
+TEST(BlindCamera, TheFailsafeComesDownNearTheStartWithTheBarometerHoldingTheVertical) {
+  // GIVEN setting 1 (5 m/s of wind, turbulence) with a camera that never sees a marker, flown
+  // from the start on the base (the default), on seeds on which, before the barometer was fused,
+  // the dead-reckoned vertical flew the drone away: 131 to 1545 m up (docs/faults.md, "Blind")
+  for (const int seed : {8, 9, 13}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    MissionScenario s = Setting1();
+    s.seed = seed;
+    s.sim.pose_sensor.max_range_m = 0.01;
+    ASSERT_TRUE(s.sim.imu.barometer.enabled);  // the default
+    const MissionResult r = MissionSimulation(s).Run();
+    // THEN nothing is seen, and the failsafe brings it down near where it took off, never far
+    // above the blind take-off's ceiling (1 m above the start, which is 0.2 m above W)
+    int seen = 0;
+    for (const TrajectoryRow& row : r.rows) seen += row.pose_trusted && row.phase != MissionPhase::kTakeOff;
+    EXPECT_EQ(seen, 0);
+    EXPECT_EQ(r.outcome, "failsafe_landed");
+    EXPECT_LT(r.max_altitude_m, 1.5);
+    ASSERT_FALSE(r.rows.empty());
+    EXPECT_LT(r.rows.back().p_W_D_true.head<2>().norm(), 6.0);  // 1.4-3.9 m measured
+    EXPECT_LT(r.mission_time_s, 40.0);
+    // and it descended faster than the landing's 0.1 m/s while high (failsafe_descent_speed_mps)
+    double fastest_descent_mps = 0.0;
+    for (const TrajectoryRow& row : r.rows) {
+      if (row.phase == MissionPhase::kFailsafe) {
+        fastest_descent_mps = std::max(fastest_descent_mps, row.u.z());
+      }
+    }
+    EXPECT_EQ(fastest_descent_mps, s.autopilot.mission.failsafe_descent_speed_mps);
+  }
 }
 
 }  // namespace

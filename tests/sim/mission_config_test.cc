@@ -68,6 +68,9 @@ TEST(MissionConfig, BadInputNamesTheKey) {
               HasSubstr("mission.u_D_apriori_mps = [1, 0]: expected a list of 3 numbers"));
   EXPECT_THAT(MissionConfigError("mision: {}"), HasSubstr("mision: unknown key"));
   EXPECT_THAT(MissionConfigError("mission: {K4: 1}"), HasSubstr("mission.K4: unknown key"));
+  // The failsafe's descent is never slower than the landing's touchdown speed.
+  EXPECT_THAT(MissionConfigError("mission: {failsafe_descent_speed_mps: 0.05}"),
+              HasSubstr("failsafe_descent_speed_mps = 0.05: expected a number in [0.1, 2]"));
   EXPECT_THAT(MissionConfigError("sensing: sonar"),
               HasSubstr("sensing = sonar: expected one of camera, ideal"));
   EXPECT_THAT(MissionConfigError("controller: {preset: fast}"),
@@ -154,7 +157,8 @@ TEST(MissionConfig, TheBarometerIsReadAndChecked) {
   const auto imu = [](const std::string& yaml) {
     return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir).sim.imu;
   };
-  EXPECT_FALSE(imu("").barometer.enabled);  // off unless asked for
+  EXPECT_TRUE(imu("").barometer.enabled);  // on unless turned off (configs/plant/x500.yaml)
+  EXPECT_FALSE(imu("imu: {barometer: {enabled: false}}\n").barometer.enabled);
   const ImuParams on = imu(
       "imu: {barometer: {enabled: true, rate_hz: 25, noise_m: 0.2, "
       "bias_random_walk_m_per_sqrt_s: 0.02}}\nnavigation: {filter: "

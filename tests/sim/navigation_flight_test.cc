@@ -237,8 +237,9 @@ std::pair<double, double> NeesInterval(double dof, const NeesStats& stats) {
 }
 
 // The requirement, as configured. It FAILS today (docs/navigation.md, "Measured"):
-// seeds 11-18, 323 samples 2 s apart: NEES 7.44 against [5.63, 6.38]; position 1.68 (3 dof:
-// conservative), velocity 5.90 (3 dof: overconfident by 2 in variance); the mission's scalar
+// seeds 11-18, 321 samples 2 s apart: NEES 7.28 against [5.6, 6.4] (7.44 before the barometer
+// was on by default); position 1.60 (3 dof: conservative), velocity 5.67 (3 dof: overconfident
+// by 2 in variance); the mission's scalar
 // |e_p|^2 / (3 position_sigma_m^2) is 4.3, as position_sigma_m leaves out the tilt's share
 // (range x attitude_sigma_rad) of the position in F. The velocity's overconfidence is the flight
 // controller's tilt error wandering (the gyroscope's misalignment and bias through its levelling,

@@ -260,9 +260,10 @@ TEST(ImuSensor, TheBarometerReadsTheHeightAboveBootAtItsRateWithItsNoise) {
 
 TEST(ImuSensor, TurningTheBarometerOnLeavesTheImuSamplesAsTheyWere) {
   // Its noise has a generator of its own: a run with the barometer flies the same IMU.
-  ImuParams with = ImuParams{};
+  ImuParams without = ImuParams{}, with = ImuParams{};
+  without.barometer.enabled = false;
   with.barometer.enabled = true;
-  ImuSensor imu(ImuParams{}), imu_baro(with);
+  ImuSensor imu(without), imu_baro(with);
   RestingPlant rest(0.1);
   for (int k = 0; k < 3000; ++k) {
     const auto a = imu.Poll(k * 0.001, rest.plant());

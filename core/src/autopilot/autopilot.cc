@@ -89,7 +89,7 @@ void Autopilot::PositionStep(double t_s) {
   obs.base = SeenFrom(navigator_.Frame(RobotFrame::kBase), R_Dbar_D);
   obs.target = SeenFrom(navigator_.Frame(RobotFrame::kTarget), R_Dbar_D);
   obs.v_D = R_Dbar_N * imu_N.v_i;
-  obs.climb_m = navigator_.DeadReckonedClimb_m();
+  obs.climb_m = navigator_.HeightAboveBoot_m();
   // What the robust margins need: how far the camera's axis is from Dbar's (the cone is about
   // the axis, so only the z axes' angle counts), and the tracker's error against the last
   // command, in the frame that command was flown in.

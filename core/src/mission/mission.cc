@@ -401,7 +401,10 @@ void Mission::CommandFailsafe(const MissionObservation& obs) {
   command_.frame = failsafe_frame_;
   command_.heading_frame =
       failsafe_frame_ == VelocityFrame::kTarget ? HeadingFrame::kTarget : HeadingFrame::kBase;
-  command_.u_nom = Eigen::Vector3d(0.0, 0.0, params_.touchdown_speed_mps);
+  const double speed_mps = obs.climb_m > params_.failsafe_slow_height_m
+                               ? params_.failsafe_descent_speed_mps
+                               : params_.touchdown_speed_mps;
+  command_.u_nom = Eigen::Vector3d(0.0, 0.0, speed_mps);
   command_.u = command_.u_nom;
   command_.pose_trusted = false;
   command_.pose_loss = PoseLossResponse::kHold;

@@ -60,6 +60,9 @@ std::string ValidateNumbers(const MissionParams& p) {
       .InRange("pose_trust_s", p.pose_trust_s, p.pose_timeout_s, 600.0)
       .InRange("climb_after_s", p.climb_after_s, p.pose_timeout_s, 600.0)
       .InRange("failsafe_after_s", p.failsafe_after_s, 0.0, 3600.0)
+      .InRange("failsafe_descent_speed_mps", p.failsafe_descent_speed_mps,
+               p.touchdown_speed_mps, 2.0)
+      .InRange("failsafe_slow_height_m", p.failsafe_slow_height_m, -10.0, 100.0)
       .InRange("landing_loss_abort_s", p.landing_loss_abort_s, p.pose_timeout_s, 600.0)
       .message();
 }

@@ -69,6 +69,8 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.Number("pose_trust_s", &p->pose_trust_s);
   f.Number("climb_after_s", &p->climb_after_s);
   f.Number("failsafe_after_s", &p->failsafe_after_s);
+  f.Number("failsafe_descent_speed_mps", &p->failsafe_descent_speed_mps);
+  f.Number("failsafe_slow_height_m", &p->failsafe_slow_height_m);
   f.Number("landing_loss_abort_s", &p->landing_loss_abort_s);
   config::YamlFields robust = f.Map("robust_margin");
   robust.Bool("enabled", &p->robust_margin.enabled);

@@ -82,10 +82,15 @@ InertialSample InertialFromPx4(const AttitudeQuaternion& attitude, const Eigen::
 /// LOCAL_POSITION_NED's velocity, m/s, in N = NED.
 Eigen::Vector3d VelocityFromPx4(const LocalPositionNed& position);
 
-/// HIGHRES_IMU's specific force (m/s^2) and rate (rad/s), both in D = FRD.
+/// HIGHRES_IMU_UPDATED_FLAGS's bit for pressure_alt.
+inline constexpr std::uint16_t kHighresImuUpdatedPressureAlt = 2048;
+
+/// HIGHRES_IMU's specific force (m/s^2) and rate (rad/s), both in D = FRD, and its pressure
+/// altitude (m, up; PX4's barometric altitude above sea level) when this message updates it.
 struct ImuReading {
   Eigen::Vector3d specific_force_D = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_D = Eigen::Vector3d::Zero();
+  std::optional<double> pressure_altitude_m;
 };
 ImuReading ImuFromPx4(const HighresImu& imu);
 

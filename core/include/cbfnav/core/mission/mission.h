@@ -38,8 +38,9 @@ struct MissionObservation {
   std::optional<StampedFramePose> base;
   std::optional<StampedFramePose> target;  ///< T in D, likewise
   Eigen::Vector3d v_D = Eigen::Vector3d::Zero();  ///< the drone's velocity in D (IMU), m/s
-  /// How far the drone has climbed since its first IMU sample, by the IMU's dead reckoning, m:
-  /// the altitude the ceiling uses before the base is first seen.
+  /// How far the drone has climbed since its first IMU sample, m: the navigator's height, dead
+  /// reckoned and held by the barometer when there is one. The altitude the ceiling uses before
+  /// the base is first seen, and the failsafe's.
   double climb_m = 0.0;
   /// The angle between the body's z axis and that of the frame the poses are seen from (the
   /// autopilot's smoothed body frame), rad: how far the camera's axis is from where the mission

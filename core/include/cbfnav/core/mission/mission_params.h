@@ -154,6 +154,13 @@ struct MissionParams {
   /// At the ceiling without a pose to fly on for this long, the drone gives up and descends in
   /// place on the IMU (the failsafe phase), s.
   double failsafe_after_s = 10.0;
+  /// The failsafe's descent speed, m/s: blind, the horizontal dead reckoning drifts (several
+  /// cm/s^2 on the MEMS IMU), so the time in the air is what costs; a flight controller's own
+  /// land mode descends faster still (PX4's MPC_LAND_SPEED, 0.7 m/s).
+  double failsafe_descent_speed_mps = 0.3;
+  /// ... down to this height above the start (climb_m), m; then at touchdown_speed_mps: the
+  /// start is on the base, and the ground below may be lower by the base's height.
+  double failsafe_slow_height_m = 0.3;
   /// Landing holds this long without a fresh target pose before it aborts, s: near the bottom of
   /// the funnel a gust's tilt can take the marker out of the frame for a few frames.
   double landing_loss_abort_s = 1.0;

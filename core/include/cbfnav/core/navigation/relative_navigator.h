@@ -77,8 +77,9 @@ class RelativeNavigator {
   /// R_F^N's heading, rad; nullopt before F is first seen.
   std::optional<double> HeadingOffset(RobotFrame frame) const;
 
-  /// How far the drone has climbed since the first IMU sample, by dead reckoning, m (0 before).
-  double DeadReckonedClimb_m() const { return size_ > 0 ? -history_[newest_].s_N.z() : 0.0; }
+  /// The drone's height above its first IMU sample, m: the filter's, dead reckoned and corrected
+  /// by the barometer (and, through their correlation, by the marker poses); 0 before.
+  double HeightAboveBoot_m() const { return filter_.height_m(); }
 
   const InertialFilter& filter() const { return filter_; }
 

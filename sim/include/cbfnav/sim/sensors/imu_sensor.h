@@ -56,11 +56,11 @@ struct AttitudeEstimatorParams {
 };
 
 /// The flight controller's barometer: its pressure altitude above the boot point (PX4:
-/// HIGHRES_IMU.pressure_alt, less the boot reading), up positive. Off by default
-/// (docs/navigation.md, "The barometer"). Its noise comes from its own generator, so turning it
-/// on leaves the IMU's samples as they were.
+/// HIGHRES_IMU.pressure_alt, less the boot reading), up positive: on by default, as every flight
+/// controller has one (docs/navigation.md, "The barometer"). Its noise comes from its own
+/// generator, so turning it off leaves the IMU's samples as they were.
 struct BarometerParams {
-  bool enabled = false;
+  bool enabled = true;
   double rate_hz = 50.0;
   /// White noise per sample, m: the MS5611's 0.012 mbar RMS at its highest oversampling.
   double noise_m = 0.1;
