@@ -3,15 +3,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 #include <utility>
 
 #include "campaign_output.h"
 #include "campaign_workers.h"
+#include "mission_output.h"
 #include "cbfnav/sim/campaign/campaign.h"
 #include "cbfnav/solvers/qp_solver_registry.h"
 #include "shard_manifest.h"
@@ -83,6 +86,53 @@ std::vector<std::string> WorkerArguments(const MonteCarloCommand& o,
   return arguments;
 }
 
+// `--only-runs`: the chosen runs, each flown as the campaign flies it (its inputs come from its
+// index alone), written as `cbfnav fly` writes a flight, for looking into one run. In threads
+// (one, for a backend that is not thread-safe): the trajectories stay in this process.
+int FlyChosenRuns(const MonteCarloCommand& o, const sim::CampaignConfig& config, bool threads) {
+  for (const int index : o.only_runs) {
+    if (index < 0 || index >= config.spec.runs) {
+      std::cerr << "cbfnav montecarlo: --only-runs " << index << ": expected run indices in [0, "
+                << config.spec.runs << ")\n";
+      return 2;
+    }
+  }
+  std::vector<sim::MissionResult> results;
+  std::vector<sim::RunOutcome> runs;
+  try {
+    runs = sim::RunCampaign(config.base, config.spec, o.only_runs, threads ? o.jobs : 1, {},
+                            &results);
+  } catch (const std::exception& e) {
+    std::cerr << "cbfnav montecarlo: " << e.what() << "\n";
+    return 3;
+  }
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const int index = runs[k].index;
+    const std::string dir = o.out + "/run_" + std::to_string(index);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    try {
+      if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
+      WriteTrajectoryCsv(results[k], dir + "/trajectory.csv");
+      nlohmann::json summary =
+          SummaryJson(sim::SampleScenario(config.base, config.spec, index), results[k]);
+      summary["campaign"] = {{"run", index}, {"success", runs[k].success},
+                             {"cause", runs[k].cause}};
+      WriteSummary(summary, dir + "/summary.json");
+    } catch (const std::exception& e) {
+      std::cerr << "cbfnav montecarlo: " << e.what() << "\n";
+      return 3;
+    }
+    if (!o.quiet) {
+      std::printf("run %d: %s%s%s, landing error %.4f m -> %s\n", index,
+                  results[k].outcome.c_str(), runs[k].success ? "" : " (",
+                  runs[k].success ? "" : (runs[k].cause + ")").c_str(),
+                  results[k].landing_error_m, dir.c_str());
+    }
+  }
+  return AllSucceeded(runs) ? 0 : 1;
+}
+
 int RunCampaignCommand(const MonteCarloCommand& o) {
   sim::CampaignConfig config;
   int shard = 0, shards = 1;
@@ -100,6 +150,13 @@ int RunCampaignCommand(const MonteCarloCommand& o) {
   } catch (const std::exception& e) {
     std::cerr << "cbfnav montecarlo: " << e.what() << "\n";
     return 2;
+  }
+  if (!o.only_runs.empty()) {
+    if (!o.shard.empty()) {
+      std::cerr << "cbfnav montecarlo: --only-runs and --shard: give one\n";
+      return 2;
+    }
+    return FlyChosenRuns(o, config, threads);
   }
   const std::vector<int> indices = sim::ShardIndices(config.spec.runs, shard, shards);
   if (worker) return RunWorker(config, WorkerIndices(indices, worker->first, worker->second));
@@ -228,6 +285,10 @@ void AddMonteCarloCommand(CLI::App* app, MonteCarloCommand* o) {
   AddBarrierOptions(mc, &o->barriers);
   mc->add_flag("!--no-plots", o->plots, "Skip the figures");
   mc->add_flag("--quiet", o->quiet, "No progress line or summary");
+  mc->add_option("--only-runs", o->only_runs,
+                 "Re-fly only these runs (e.g. --only-runs 13 47), each as the campaign flies "
+                 "it, into OUT/run_<index>/ (trajectory.csv, summary.json)")
+      ->delimiter(',');
   mc->add_option("--worst-runs", o->worst_runs,
                  "Re-fly this many worst runs for the trajectory figure (0: none)")
       ->check(CLI::NonNegativeNumber)

@@ -25,6 +25,9 @@ struct MonteCarloCommand {
   bool plots = true;
   bool quiet = false;
   int worst_runs = 6;   ///< re-flown for the trajectory figure
+  /// Re-fly only these runs of the campaign (each as the full campaign flies it), writing
+  /// OUT/run_<index>/trajectory.csv and summary.json as `cbfnav fly` does; empty: a campaign.
+  std::vector<int> only_runs;
   std::string worker;   ///< "k/J": this process is worker k of J (internal, campaign_workers.h)
   std::vector<std::string> merge_inputs;  ///< `merge`: the shards' folders
 };

@@ -56,7 +56,7 @@ gtest_discover_tests(offboard_sitl_test
 # cbfnav montecarlo: worker processes, merge's refusals, checked writes (issue 10).
 cbfnav_add_test(cbfnav_montecarlo_test
   SOURCES cbfnav_montecarlo_test.cc
-  LIBS cbfnav::solvers
+  LIBS cbfnav::solvers nlohmann_json::nlohmann_json
   LABELS apps
   TIMEOUT 900)
 target_compile_definitions(cbfnav_montecarlo_test PRIVATE CBFNAV_PATH="$<TARGET_FILE:cbfnav>"

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cbfnav/solvers/qp_solver_registry.h"
 
@@ -175,6 +177,59 @@ TEST_F(MergeTest, TheWholeSetMergesIntoTheUnshardedCampaign) {
   // The merged folder is the campaign's shard 0/1: it merges again.
   const AppRun again = Merge({*dir_ / "merged"}, *dir_ / "merged_again", *dir_);
   EXPECT_TRUE(Finished(again)) << again.err;
+}
+
+// The value of `column` in the runs.csv row of run `index`, as text.
+std::string RunsCsvValue(const std::string& csv, int index, const std::string& column) {
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  const auto cells = [](const std::string& row) {
+    std::vector<std::string> out;
+    std::stringstream split(row);
+    for (std::string cell; std::getline(split, cell, ',');) out.push_back(cell);
+    return out;
+  };
+  const std::vector<std::string> header = cells(line);
+  const auto at = std::find(header.begin(), header.end(), column) - header.begin();
+  while (std::getline(lines, line)) {
+    const std::vector<std::string> row = cells(line);
+    if (!row.empty() && row[0] == std::to_string(index)) return row.at(at);
+  }
+  return "";
+}
+
+TEST_F(MergeTest, OnlyRunsReFliesTheChosenRunsAsTheCampaignFlewThem) {
+  // GIVEN runs 4 and 1 of the six-run campaign re-flown alone
+  const fs::path out = *dir_ / "only";
+  const AppRun r = Cbfnav("montecarlo --config '" + file_->string() + "' --only-runs 4,1 " +
+                              "--quiet --out '" + out.string() + "'",
+                          *dir_);
+  ASSERT_TRUE(Finished(r)) << r.err;
+  // THEN each has its trajectory and summary, and is the campaign's run to the last digit
+  const std::string csv = ReadFile(*dir_ / "all" / "runs.csv");
+  for (const int index : {4, 1}) {
+    SCOPED_TRACE("run " + std::to_string(index));
+    const fs::path run = out / ("run_" + std::to_string(index));
+    const std::string trajectory = ReadFile(run / "trajectory.csv");
+    EXPECT_GT(std::count(trajectory.begin(), trajectory.end(), '\n'), 100);
+    const nlohmann::json summary = nlohmann::json::parse(ReadFile(run / "summary.json"));
+    EXPECT_EQ(summary["campaign"]["run"], index);
+    EXPECT_EQ(summary["outcome"], RunsCsvValue(csv, index, "outcome"));
+    EXPECT_EQ(summary["min_h_v"]["takeoff"].get<double>(),
+              std::stod(RunsCsvValue(csv, index, "min_h_v_takeoff")));
+  }
+  EXPECT_FALSE(fs::exists(out / "run_0"));
+  EXPECT_FALSE(fs::exists(out / "runs.csv"));  // not a campaign: nothing to merge by mistake
+  // and a run the campaign does not have, or a shard beside it, is refused
+  ExpectRefused(Cbfnav("montecarlo --config '" + file_->string() + "' --only-runs 6 --out '" +
+                           out.string() + "'",
+                       *dir_),
+                "--only-runs 6: expected run indices in [0, 6)");
+  ExpectRefused(Cbfnav("montecarlo --config '" + file_->string() +
+                           "' --only-runs 1 --shard 0/2 --out '" + out.string() + "'",
+                       *dir_),
+                "--only-runs and --shard: give one");
 }
 
 TEST_F(MergeTest, AMissingShardIsRefused) {
