@@ -898,6 +898,82 @@ TEST_F(MissionTest, AStalledAscentTakesATargetTrackedAtTheEdgeOfTheView) {
   EXPECT_EQ(c.site, LandingSite::kTarget);
 }
 
+TEST_F(MissionTest, AStalledAscentTakesATargetSeenOnlyInSomeFrames) {
+  GoTo(MissionPhase::kAscending);
+  const MissionParams& p = mission_.params();
+  // GIVEN the drone at the ceiling, the target tracked once (switch_min_frames frames, at the
+  // edge: 28 degrees off the axis), then seen in one frame in ten (every 0.33 s, so no streak
+  // of switch_min_frames within pose_timeout_s), as a far 0.13 m marker at the image's edge
+  // is with the camera; between its frames the navigator propagates it, within
+  // max_position_sigma_m
+  const Eigen::Vector3d at_edge(-0.2, 0.0, -p.max_altitude_m);
+  const auto step = [&](double t, bool fresh) {
+    MissionObservation obs = At(t, at_edge, 0.0, true);
+    if (!fresh) obs.target->stamp_s = t - 0.3;  // an older pose, propagated to now
+    return mission_.Step(obs);
+  };
+  MissionCommand c = SeeTarget(1.0, at_edge, p.switch_min_frames);
+  ASSERT_EQ(c.phase, MissionPhase::kAscending);
+  int k = 0;
+  double t = 1.0 + p.switch_min_frames / 30.0;
+  for (; t < 1.0 + p.ascent_stall_time_s + 0.2 && c.phase == MissionPhase::kAscending;
+       t += 1.0 / 30.0) {
+    c = step(t, ++k % 10 == 0);
+  }
+  // THEN once stalled it approaches the target, not the base (it returned to the base before:
+  // the streak of consecutive frames was all it asked)
+  EXPECT_EQ(c.phase, MissionPhase::kApproaching);
+  EXPECT_EQ(c.site, LandingSite::kTarget);
+  EXPECT_GT(t, 1.0 + p.ascent_stall_time_s);  // at the stall, not earlier
+}
+
+// The site a stalled ascent at the ceiling approaches when the target, tracked once at the edge
+// of the view, is then seen only with poses `age_s` old and `sigma_m` uncertain.
+LandingSite StalledSiteWithTargetAged(Mission* mission, double age_s, double sigma_m) {
+  const MissionParams& p = mission->params();
+  const Eigen::Vector3d at_edge(-0.2, 0.0, -p.max_altitude_m);
+  MissionCommand c;
+  for (int k = 0; k < p.switch_min_frames; ++k) {
+    MissionObservation obs;
+    obs.t_s = 1.0 + k / 30.0;
+    obs.base = Seen(at_edge, 0.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), obs.t_s);
+    obs.target = Seen(at_edge, 0.0, kR_W_T, kp_W_T, obs.t_s);
+    c = mission->Step(obs);
+  }
+  for (double t = 1.2; t < 1.2 + p.ascent_stall_time_s + 0.2; t += 1.0 / 30.0) {
+    MissionObservation obs;
+    obs.t_s = t;
+    obs.base = Seen(at_edge, 0.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), t);
+    obs.target = Seen(at_edge, 0.0, kR_W_T, kp_W_T, std::min(t - age_s, t));
+    obs.target->position_sigma_m = sigma_m;
+    c = mission->Step(obs);
+  }
+  EXPECT_EQ(c.phase, MissionPhase::kApproaching);
+  return c.site;
+}
+
+TEST_F(MissionTest, AStalledAscentReturnsUnlessTheTargetWasSeenLatelyAndIsStillFlownOn) {
+  GoTo(MissionPhase::kAscending);
+  const MissionParams& p = mission_.params();
+  // GIVEN the target tracked once, then seen 0.5 s ago (past pose_timeout_s: propagated), with
+  // its uncertainty within max_position_sigma_m: held, its target is approached
+  EXPECT_EQ(StalledSiteWithTargetAged(&mission_, 0.5, 0.5 * p.max_position_sigma_m),
+            LandingSite::kTarget);
+  // but past max_position_sigma_m the navigator no longer knows where it is: the base
+  mission_.Reset();
+  GoTo(MissionPhase::kAscending);
+  EXPECT_EQ(StalledSiteWithTargetAged(&mission_, 0.5, 2.0 * p.max_position_sigma_m),
+            LandingSite::kBase);
+  // and last seen longer ago than switch_held_within_s (1 s), however certain: an approach on
+  // it would be flown blind, far off at the edge of the view (such approaches flew away on the
+  // far family): the base
+  mission_.Reset();
+  GoTo(MissionPhase::kAscending);
+  EXPECT_EQ(StalledSiteWithTargetAged(&mission_, p.switch_held_within_s + 0.1,
+                                      0.5 * p.max_position_sigma_m),
+            LandingSite::kBase);
+}
+
 TEST_F(MissionTest, LostAtTheCeilingTheFailsafeDescendsInPlaceAndLands) {
   GoTo(MissionPhase::kAscending);
   const MissionParams& p = mission_.params();
@@ -1001,6 +1077,7 @@ MissionGuardValues Guards(const std::string& flags) {
     if (w == "at_takeoff_altitude") g.altitude_over_base_m = 1.2;
     else if (w == "base_fresh") g.base_fresh = true;
     else if (w == "target_tracked") g.target_tracked = true;
+    else if (w == "target_held") g.target_held = true;
     else if (w == "target_switchable") g.target_switchable = true;
     else if (w == "ascent_stalled") g.ascent_stalled = true;
     else if (w == "site_fresh") g.site_fresh = true;
@@ -1038,15 +1115,16 @@ TEST(NextPhase, FollowsTheHandWrittenTransitionTable) {
       {P::kTakeOff, kT, "base_fresh at_takeoff_altitude lost_at_ceiling", P::kAscending, kT},
       {P::kTakeOff, kT, "site_fresh in_focus_region heading_aligned thrust_ramp_done",
        P::kTakeOff, kT},
-      // Ascending switches on a tracked target near the axis, or any tracked one once stalled;
-      // stalled without one, it returns to the base.
+      // Ascending switches on a tracked target near the axis, or, once stalled, on any target
+      // tracked once and still flown on (held); stalled without one, it returns to the base.
       {P::kAscending, kT, "", P::kAscending, kT},
       {P::kAscending, kT, "base_fresh", P::kAscending, kT},
       {P::kAscending, kT, "target_tracked", P::kAscending, kT},
       {P::kAscending, kT, "target_switchable", P::kApproaching, kT},
       {P::kAscending, kT, "target_tracked target_switchable", P::kApproaching, kT},
       {P::kAscending, kT, "ascent_stalled", P::kApproaching, kB},
-      {P::kAscending, kT, "ascent_stalled target_tracked", P::kApproaching, kT},
+      {P::kAscending, kT, "ascent_stalled target_held", P::kApproaching, kT},
+      {P::kAscending, kT, "target_held", P::kAscending, kT},
       {P::kAscending, kT, "lost_at_ceiling", P::kFailsafe, kT},
       {P::kAscending, kT, "ascent_stalled lost_at_ceiling", P::kApproaching, kB},
       {P::kAscending, kT, "site_fresh in_focus_region heading_aligned in_landing_region",

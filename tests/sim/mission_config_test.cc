@@ -68,6 +68,8 @@ TEST(MissionConfig, BadInputNamesTheKey) {
               HasSubstr("mission.u_D_apriori_mps = [1, 0]: expected a list of 3 numbers"));
   EXPECT_THAT(MissionConfigError("mision: {}"), HasSubstr("mision: unknown key"));
   EXPECT_THAT(MissionConfigError("mission: {K4: 1}"), HasSubstr("mission.K4: unknown key"));
+  EXPECT_THAT(MissionConfigError("mission: {switch_held_within_s: 20}"),
+              HasSubstr("switch_held_within_s = 20: expected a number in [-1, 10]"));
   // The failsafe's descent is never slower than the landing's touchdown speed.
   EXPECT_THAT(MissionConfigError("mission: {failsafe_descent_speed_mps: 0.05}"),
               HasSubstr("failsafe_descent_speed_mps = 0.05: expected a number in [0.1, 2]"));

@@ -57,6 +57,7 @@ void Mission::Reset() {
   descending_barrier_->SetSwitchingParams(dcbf_params_);
   target_streak_ = 0;
   target_streak_stamp_s_ = -1.0;
+  target_tracked_once_ = false;
   farthest_m_.reset();
   switchable_but_tracking_since_s_.reset();
   lost_at_ceiling_since_s_.reset();

@@ -104,6 +104,14 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
     target_streak_stamp_s_ = obs.target->stamp_s;
   }
   g->target_tracked = target_streak_ >= params_.switch_min_frames;
+  target_tracked_once_ = target_tracked_once_ || g->target_tracked;
+  // Seen lately, not only propagated: a target last seen seconds ago, far off at the edge of the
+  // view, is an approach flown blind (on the far family such approaches flew away).
+  g->target_held = g->target_tracked ||
+                   (target_tracked_once_ && params_.switch_held_within_s >= 0.0 &&
+                    Age(obs.target, obs.t_s) <= params_.switch_held_within_s &&
+                    LossResponse(obs.target, obs.t_s) != PoseLossResponse::kClimb &&
+                    LossResponse(obs.target, obs.t_s) != PoseLossResponse::kHold);
   // In view: the target's origin near the switch's axis (SwitchOffAxisAngle), and its marker
   // inside the image.
   const bool in_view =

@@ -14,8 +14,8 @@ PhaseTransition NextPhase(MissionPhase phase, LandingSite site, const MissionGua
     case MissionPhase::kAscending:
       // Proximity assumption: the target comes into view while the base is tracked. A target at
       // the edge of the view waits until flying on brings it inward, unless the ascent can get
-      // no closer; an ascent that can get no closer and sees no target returns to the base.
-      if (g.target_switchable || (g.ascent_stalled && g.target_tracked)) {
+      // no closer; an ascent that can get no closer and holds no target returns to the base.
+      if (g.target_switchable || (g.ascent_stalled && g.target_held)) {
         return {MissionPhase::kApproaching, LandingSite::kTarget};
       }
       if (g.ascent_stalled) return {MissionPhase::kApproaching, LandingSite::kBase};

@@ -36,6 +36,7 @@ std::string ValidateNumbers(const MissionParams& p) {
       .InRange("switch_image_margin_rad", p.switch_image_margin_rad, -1.0, 0.5)
       .InRange("switch_max_tracking_error_mps", p.switch_max_tracking_error_mps, -1.0, 10.0)
       .InRange("switch_max_tracking_wait_s", p.switch_max_tracking_wait_s, 0.0, 60.0)
+      .InRange("switch_held_within_s", p.switch_held_within_s, -1.0, p.pose_trust_s)
       .InRange("ascent_stall_distance_m", p.ascent_stall_distance_m, 0.0, 100.0)
       .InRange("ascent_stall_time_s", p.ascent_stall_time_s, 0.0, 600.0)
       .InRange("focus_altitude_m", p.focus_altitude_m, p.landing_altitude_m, 100.0)

@@ -42,6 +42,7 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.Degrees("switch_image_margin_deg", &p->switch_image_margin_rad, -1.0, 28.0);
   f.Number("switch_max_tracking_error_mps", &p->switch_max_tracking_error_mps);
   f.Number("switch_max_tracking_wait_s", &p->switch_max_tracking_wait_s);
+  f.Number("switch_held_within_s", &p->switch_held_within_s);
   f.Number("ascent_stall_distance_m", &p->ascent_stall_distance_m);
   f.Number("ascent_stall_time_s", &p->ascent_stall_time_s);
   f.Number("focus_altitude_m", &p->focus_altitude_m);

@@ -234,6 +234,7 @@ class Mission {
   // along the a-priori direction and when.
   int target_streak_ = 0;
   double target_streak_stamp_s_ = -1.0;
+  bool target_tracked_once_ = false;
   std::optional<double> farthest_m_;
   double farthest_since_s_ = 0.0;
   // Since when the target has passed every switching test but the tracker's.

@@ -14,6 +14,10 @@ struct MissionGuardValues {
   // Ascending: the switch to approaching.
   /// The target was seen in switch_min_frames consecutive frames, the last one fresh ...
   bool target_tracked = false;
+  /// Tracked now, or tracked so once and seen in some frame within switch_held_within_s, its
+  /// pose still flown on: a small marker far off at the image's edge is detected in some frames
+  /// only, and still is the target.
+  bool target_held = false;
   /// ... and it is at most switch_max_off_axis_rad off the camera's axis, with every corner of
   /// its marker switch_image_margin_rad inside each edge of the image.
   bool target_switchable = false;

@@ -86,6 +86,10 @@ struct MissionParams {
   double switch_max_tracking_error_mps = -1.0;
   /// ... for at most this long, s, after the other tests first allowed the switch.
   double switch_max_tracking_wait_s = 0.5;
+  /// A stalled ascent approaches a target tracked in switch_min_frames frames in a row once and
+  /// seen in some frame within this long, s (with the camera a small far marker at the image's
+  /// edge is detected in some frames only); negative: only one tracked now (the streak).
+  double switch_held_within_s = 1.0;
   /// The ascent has stalled when, at the ceiling, the drone has got no farther from the base
   /// along the a-priori direction by this much, m, ...
   double ascent_stall_distance_m = 0.1;
