@@ -327,7 +327,7 @@ TEST(BlindCamera, TheFailsafeComesDownNearTheStartWithTheBarometerHoldingTheVert
     EXPECT_EQ(r.outcome, "failsafe_landed");
     EXPECT_LT(r.max_altitude_m, 1.5);
     ASSERT_FALSE(r.rows.empty());
-    EXPECT_LT(r.rows.back().p_W_D_true.head<2>().norm(), 6.0);  // 1.4-3.9 m measured
+    EXPECT_LT(r.rows.back().p_W_D_true.head<2>().norm(), 6.0);  // 1.4-3.1 m measured
     EXPECT_LT(r.mission_time_s, 40.0);
     // and it descended faster than the landing's 0.1 m/s while high (failsafe_descent_speed_mps)
     double fastest_descent_mps = 0.0;

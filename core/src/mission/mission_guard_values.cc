@@ -107,11 +107,12 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
   target_tracked_once_ = target_tracked_once_ || g->target_tracked;
   // Seen lately, not only propagated: a target last seen seconds ago, far off at the edge of the
   // view, is an approach flown blind (on the far family such approaches flew away).
+  const PoseLossResponse target_loss = LossResponse(obs.target, obs.t_s);
   g->target_held = g->target_tracked ||
                    (target_tracked_once_ && params_.switch_held_within_s >= 0.0 &&
                     Age(obs.target, obs.t_s) <= params_.switch_held_within_s &&
-                    LossResponse(obs.target, obs.t_s) != PoseLossResponse::kClimb &&
-                    LossResponse(obs.target, obs.t_s) != PoseLossResponse::kHold);
+                    (target_loss == PoseLossResponse::kNone ||
+                     target_loss == PoseLossResponse::kPropagated));
   // In view: the target's origin near the switch's axis (SwitchOffAxisAngle), and its marker
   // inside the image.
   const bool in_view =
