@@ -559,9 +559,9 @@ TEST_F(MissionTest, LandingDescendsVerticallyToTheLandingRegionThenTouchdown) {
   const MissionCommand& descend = mission_.Step(InTarget(1.0, {0.0, 0.0, -1.0}));
   EXPECT_EQ(descend.phase, MissionPhase::kLanding);
   EXPECT_GT(descend.u.z(), 0.05);
-  // Within 2 cm of the 0.35 m landing altitude: touchdown
-  EXPECT_EQ(mission_.Step(InTarget(2.0, {0.0, 0.0, -0.38})).phase, MissionPhase::kLanding);
-  EXPECT_EQ(mission_.Step(InTarget(3.0, {0.0, 0.0, -0.365})).phase, MissionPhase::kTouchdown);
+  // Within landing_region_tolerance_m (8 cm) of the 0.35 m landing altitude: touchdown
+  EXPECT_EQ(mission_.Step(InTarget(2.0, {0.0, 0.0, -0.44})).phase, MissionPhase::kLanding);
+  EXPECT_EQ(mission_.Step(InTarget(3.0, {0.0, 0.0, -0.425})).phase, MissionPhase::kTouchdown);
 }
 
 TEST_F(MissionTest, LandingAbortsToTheFocusRegionWhenTheTargetIsLost) {

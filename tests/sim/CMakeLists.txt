@@ -21,6 +21,9 @@ target_compile_definitions(barrier_by_name_test PRIVATE CBFNAV_SOURCE_DIR="${PRO
 # The rectangular field-of-view barrier flown in setting 1 (issue 13).
 cbfnav_add_test(rect_fov_flight_test SOURCES rect_fov_flight_test.cc LIBS cbfnav::sim)
 target_compile_definitions(rect_fov_flight_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Failed campaign runs flown again, with the default that mends each and without it.
+cbfnav_add_test(campaign_cases_test SOURCES campaign_cases_test.cc LIBS cbfnav::sim)
+target_compile_definitions(campaign_cases_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Far targets: reachable ones land, the others return to the base (issue 10).
 cbfnav_add_test(far_target_test SOURCES far_target_test.cc LIBS cbfnav::sim TIMEOUT 600)
 target_compile_definitions(far_target_test PRIVATE CBFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

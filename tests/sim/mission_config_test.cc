@@ -73,6 +73,10 @@ TEST(MissionConfig, BadInputNamesTheKey) {
   // The failsafe's descent is never slower than the landing's touchdown speed.
   EXPECT_THAT(MissionConfigError("mission: {failsafe_descent_speed_mps: 0.05}"),
               HasSubstr("failsafe_descent_speed_mps = 0.05: expected a number in [0.1, 2]"));
+  EXPECT_THAT(MissionConfigError("controller: {velocity: {gain_scale_min: 0}}"),
+              HasSubstr("gain_scale_min = 0"));
+  EXPECT_THAT(MissionConfigError("controller: {velocity: {gain_reference_mass_kg: -2}}"),
+              HasSubstr("gain_reference_mass_kg = -2"));
   EXPECT_THAT(MissionConfigError("sensing: sonar"),
               HasSubstr("sensing = sonar: expected one of camera, ideal"));
   EXPECT_THAT(MissionConfigError("controller: {preset: fast}"),

@@ -106,6 +106,7 @@ void Autopilot::PositionStep(double t_s) {
     obs.last_command_Dbar_mps = R_Dbar_i * output_.v_des_i;
     const AdaptiveVelocityController& tracker = flight_.velocity();
     obs.tracker_gain_Ns_per_m = tracker.params().K_v_Ns_per_m;
+    obs.tracker_gain_Ns_per_m.head<2>() *= tracker.HorizontalGainScale();
     obs.hover_force_Dbar_N =
         R_Dbar_i * Eigen::Vector3d(tracker.d_hat_N().x(), tracker.d_hat_N().y(),
                                    -tracker.m_hat_kg() * kGravity_mps2);

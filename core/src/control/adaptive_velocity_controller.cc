@@ -16,6 +16,7 @@ AdaptiveVelocityParams AdaptiveVelocityParams::Tuned() {
   p.eta_m_per_s = 0.01;
   p.gamma_d = 30.0;
   p.eta_d_per_s = 0.01;
+  p.gain_reference_mass_kg = 2.0;
   return p;
 }
 
@@ -42,7 +43,16 @@ std::string AdaptiveVelocityParams::Validate() const {
       .Require(min_thrust_N < max_thrust_N, "min_thrust_N < max_thrust_N")
       .InRange("max_tilt_rad", max_tilt_rad, 0.0, 1.4)
       .Positive("max_dt_s", max_dt_s)
+      .InRange("gain_reference_mass_kg", gain_reference_mass_kg, 0.0, 100.0)
+      .InRange("gain_scale_min", gain_scale_min, 0.1, 1.0)
+      .InRange("gain_scale_max", gain_scale_max, 1.0, 10.0)
       .message();
+}
+
+double AdaptiveVelocityController::HorizontalGainScale() const {
+  const double reference = params_.gain_reference_mass_kg;
+  if (reference <= 0.0) return 1.0;
+  return std::clamp(m_hat_ / reference, params_.gain_scale_min, params_.gain_scale_max);
 }
 
 Eigen::Vector3d SmoothedUnit(const Eigen::Vector3d& e, double delta) {
@@ -110,7 +120,10 @@ VelocityCommand AdaptiveVelocityController::Step(const Eigen::Vector3d& v_i,
         LimitWithTanTilt(m_hat_ * G, p.min_thrust_N, p.max_thrust_N, tan_max_tilt_, &saturation);
   } else {
     const Eigen::Vector3d e = v_i - v_des_i;  // eq. (error)
-    Eigen::Vector3d tau = -p.K_v_Ns_per_m.cwiseProduct(e) -
+    const double scale = HorizontalGainScale();
+    Eigen::Vector3d K_v = p.K_v_Ns_per_m;
+    K_v.head<2>() *= scale;
+    Eigen::Vector3d tau = -K_v.cwiseProduct(e) -
                           kappa_hat_ * SmoothedUnit(e, p.boundary_layer_mps) +
                           m_hat_ * G;  // eq. (pos_control)
     tau.head<2>() += d_hat_;
@@ -120,7 +133,7 @@ VelocityCommand AdaptiveVelocityController::Step(const Eigen::Vector3d& v_i,
 
     double kappa_dot = p.gamma_kappa * e.norm() - p.eta_kappa_per_s * kappa_hat_;  // eq. (kappa)
     double m_dot = -p.gamma_m * e.dot(G) - p.eta_m_per_s * m_hat_;                 // eq. (hatM)
-    Eigen::Vector2d d_dot = -p.gamma_d * e.head<2>() - p.eta_d_per_s * d_hat_;
+    Eigen::Vector2d d_dot = -p.gamma_d * scale * e.head<2>() - p.eta_d_per_s * d_hat_;
     // Anti-windup: adapting further into a limit the rotors cannot pass only winds up.
     if (saturation.cut) {
       kappa_dot = std::min(kappa_dot, 0.0);

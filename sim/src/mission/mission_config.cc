@@ -100,6 +100,9 @@ void ReadController(config::YamlFields f, core::FlightControllerParams* p) {
   velocity.Number("kappa0_N", &p->velocity.kappa0_N);
   velocity.Number("m0_kg", &p->velocity.m0_kg);
   velocity.Number("gamma_d", &p->velocity.gamma_d);
+  velocity.Number("gain_reference_mass_kg", &p->velocity.gain_reference_mass_kg);
+  velocity.Number("gain_scale_min", &p->velocity.gain_scale_min);
+  velocity.Number("gain_scale_max", &p->velocity.gain_scale_max);
   velocity.RejectUnknownKeys();
   velocity.Check(p->velocity.Validate());
   config::YamlFields attitude = f.Map("attitude");

@@ -40,6 +40,16 @@ struct AdaptiveVelocityParams {
   double gamma_d = 0.0;  ///< N per (m/s) per s
   double eta_d_per_s = 0.0;
   double d_max_N = 5.0;
+  /// The horizontal K_v and gamma_d are a vehicle's of this mass, kg: they are scaled by m_hat /
+  /// it, within [gain_scale_min, gain_scale_max], so that the loop's bandwidth K_v / m and its
+  /// damping stay as tuned on a lighter or heavier vehicle. A light drone with fixed gains flies
+  /// a faster velocity loop above the same attitude loop, and under the rect_fov rows, which read
+  /// the camera's tilt, it oscillated (docs/deviations.md, "Velocity gains scaled with the mass
+  /// estimate"). The clamp is the design envelope, +-20 %: while the thrust spins up before
+  /// lift-off, m_hat is the thrust's integrator, not yet a mass. 0: fixed gains (the paper's).
+  double gain_reference_mass_kg = 0.0;
+  double gain_scale_min = 0.8;
+  double gain_scale_max = 1.2;
   /// What the rotors can give: |tau| <= max_thrust_N, its upward part >= min_thrust_N, and the
   /// tilt of tau from the vertical <= max_tilt_rad (the horizontal part is cut first).
   double max_thrust_N = 30.0;
@@ -104,6 +114,9 @@ class AdaptiveVelocityController {
 
   double kappa_hat_N() const { return kappa_hat_; }
   double m_hat_kg() const { return m_hat_; }
+  /// The factor on the horizontal K_v and gamma_d now (AdaptiveVelocityParams::
+  /// gain_reference_mass_kg); 1 with fixed gains.
+  double HorizontalGainScale() const;
   const Eigen::Vector2d& d_hat_N() const { return d_hat_; }
   const AdaptiveVelocityParams& params() const { return params_; }
 

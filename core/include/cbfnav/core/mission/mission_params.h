@@ -112,8 +112,12 @@ struct MissionParams {
   /// drone to, while approaching the target and seeing it (tilt_prediction.h; off: the paper's).
   TiltPredictionParams tilt_prediction;
   Eigen::Vector3d K_nominal{1.2, 1.2, 1.2};  ///< diagonal of K in u_T = K (p_goal - p_T), 1/s
-  /// How close to the landing altitude counts as the landing region, m.
-  double landing_region_tolerance_m = 0.02;
+  /// How close to the landing altitude counts as the landing region, m. The DCBF's safe set
+  /// narrows to a point at K3: d metres above it, h_d >= 0 holds only within sqrt(d / (K1 K2))
+  /// of the axis, 2.9 cm at 8 cm with the usual K1 K2 = 96 /m (docs/deviations.md, "The landing
+  /// region"). Below that the funnel is narrower than a gust moves the drone, and the touchdown's
+  /// position hold lands it.
+  double landing_region_tolerance_m = 0.08;
   /// The landing funnel's ring radius 1/sqrt(K1) is at least this, m (eq. K1_K2 with
   /// l >= r^2): twice the focus ball, so the drone starts its descent well inside the ring.
   /// Approaching's too: a return to a base seen nearly below would get a ring of centimetres.

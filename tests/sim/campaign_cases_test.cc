@@ -1,0 +1,75 @@
+// Runs of the nominal campaign that failed, flown again as the campaign flies them (rect_fov
+// with the robust margin, ideal sensing), each with the default that mends it and without it:
+// the property holds with the default and is not a given of the run without it.
+//  - The landing region (docs/deviations.md, "The landing region"): the landing hands over to
+//    the touchdown 8 cm above K3, where the DCBF's funnel is still 2.9 cm wide, not 2 cm above
+//    it, where it is 1.4 cm wide and a gust's drift is a violation. Seed 3, 5.0-5.8 m/s of mean
+//    wind with turbulence.
+//  - The velocity gains scaled with the mass estimate (docs/deviations.md): light drones with
+//    heavy inertia oscillated in the rect_fov ascent and took the base's array out of the image.
+//    Seed 4, mass 0.80-0.84 and inertia 1.12-1.19 times the controller's.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cbfnav/sim/campaign/campaign.h"
+
+namespace cbfnav::sim {
+namespace {
+
+const std::string kConfigs = std::string(CBFNAV_SOURCE_DIR) + "/configs/";
+
+CampaignConfig RobustRectFov(int seed) {
+  CampaignConfig c = LoadCampaignConfig(kConfigs + "campaign_nominal.yaml");
+  c.spec.seed = seed;
+  core::MissionParams& mission = c.base.autopilot.mission;
+  mission.robust_margin.enabled = true;
+  mission.ascending_barrier = "rect_fov";
+  return c;
+}
+
+constexpr int kWindyLandings[] = {74, 164, 308};  // seed 3
+
+TEST(LandingRegion, TheFunnelHoldsInWindDownToTheTouchdown) {
+  const CampaignConfig c = RobustRectFov(3);
+  ASSERT_EQ(c.base.autopilot.mission.landing_region_tolerance_m, 0.08);
+  for (const int run : kWindyLandings) {
+    const RunOutcome r = FlyRun(c.base, c.spec, run);
+    EXPECT_TRUE(r.success) << "run " << run << ": " << r.cause;
+    EXPECT_LT(r.landing_error_m, 0.02) << "run " << run;
+    EXPECT_GE(r.min_h.at("h_d_landing"), -0.02) << "run " << run;
+  }
+}
+
+TEST(LandingRegion, TwoCentimetresAboveK3TheFunnelIsNarrowerThanTheGustsMoveTheDrone) {
+  CampaignConfig c = RobustRectFov(3);
+  c.base.autopilot.mission.landing_region_tolerance_m = 0.02;
+  for (const int run : kWindyLandings) {
+    EXPECT_LT(FlyRun(c.base, c.spec, run).min_h.at("h_d_landing"), -0.05) << "run " << run;
+  }
+}
+
+constexpr int kLightDrones[] = {425, 563, 826};  // seed 4
+
+TEST(MassScaledGains, ALightDroneKeepsTheBaseInViewWhileAscending) {
+  const CampaignConfig c = RobustRectFov(4);
+  ASSERT_EQ(c.base.autopilot.flight.velocity.gain_reference_mass_kg, 2.0);
+  for (const int run : kLightDrones) {
+    const RunOutcome r = FlyRun(c.base, c.spec, run);
+    EXPECT_LT(r.inputs.mass_scale, 0.85) << "run " << run;
+    EXPECT_TRUE(r.success) << "run " << run << ": " << r.cause;
+    EXPECT_GE(r.min_h.at("h_v_ascending"), -0.02) << "run " << run;
+    EXPECT_EQ(r.markers_out_s.at("base_ascending"), 0.0) << "run " << run;
+  }
+}
+
+TEST(MassScaledGains, WithFixedGainsTheLightDronesLoseTheLock) {
+  CampaignConfig c = RobustRectFov(4);
+  c.base.autopilot.flight.velocity.gain_reference_mass_kg = 0.0;
+  for (const int run : kLightDrones) {
+    EXPECT_LT(FlyRun(c.base, c.spec, run).min_h.at("h_v_ascending"), -0.05) << "run " << run;
+  }
+}
+
+}  // namespace
+}  // namespace cbfnav::sim
