@@ -134,23 +134,24 @@ TEST(AdaptiveVelocityController, HorizontalGainsFollowTheMassEstimateWithinTheEn
     AdaptiveVelocityController controller(p);
     return controller.Step({0.1, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.01);
   };
-  // The kappa term, as in the first test: kappa0 e / sqrt(e^2 + delta^2).
-  const double kappa_x = 0.01 * 0.1 / std::sqrt(0.01 + 0.0004);
+  // The kappa term of a 0.1 m/s error on one axis, as in the first test: kappa0 e / sqrt(e^2 +
+  // delta^2).
+  const double kappa_term = 0.01 * 0.1 / std::sqrt(0.01 + 0.0004);
   // WHEN the estimate is 1.6 kg THEN K_v and gamma_d are 1.6 / 2 of theirs
   const VelocityCommand light = first_step(1.6, 2.0);
-  EXPECT_NEAR(light.tau_p_i.x(), -12.0 * 0.8 * 0.1 - kappa_x, 1e-12);
+  EXPECT_NEAR(light.tau_p_i.x(), -12.0 * 0.8 * 0.1 - kappa_term, 1e-12);
   EXPECT_NEAR(light.d_hat_N.x(), -0.01 * 30.0 * 0.8 * 0.1, 1e-15);
   // outside the +-20 % envelope the factor stops at its bounds
-  EXPECT_NEAR(first_step(0.5, 2.0).tau_p_i.x(), -12.0 * 0.8 * 0.1 - kappa_x, 1e-12);
-  EXPECT_NEAR(first_step(3.0, 2.0).tau_p_i.x(), -12.0 * 1.2 * 0.1 - kappa_x, 1e-12);
+  EXPECT_NEAR(first_step(0.5, 2.0).tau_p_i.x(), -12.0 * 0.8 * 0.1 - kappa_term, 1e-12);
+  EXPECT_NEAR(first_step(3.0, 2.0).tau_p_i.x(), -12.0 * 1.2 * 0.1 - kappa_term, 1e-12);
   // and with no reference mass the gains are fixed (the paper's law)
-  EXPECT_NEAR(first_step(1.6, 0.0).tau_p_i.x(), -12.0 * 0.1 - kappa_x, 1e-12);
+  EXPECT_NEAR(first_step(1.6, 0.0).tau_p_i.x(), -12.0 * 0.1 - kappa_term, 1e-12);
   // The vertical gain never scales: a sinking error gets K_v_z = 20 whatever the estimate.
   AdaptiveVelocityParams p = AdaptiveVelocityParams::Tuned();
   p.m0_kg = 1.6;
   AdaptiveVelocityController controller(p);
   const VelocityCommand sinking = controller.Step({0.0, 0.0, 0.1}, {0.0, 0.0, 0.0}, 0.01);
-  EXPECT_NEAR(sinking.tau_p_i.z(), -20.0 * 0.1 - kappa_x - 1.6 * kGravity_mps2, 1e-12);
+  EXPECT_NEAR(sinking.tau_p_i.z(), -20.0 * 0.1 - kappa_term - 1.6 * kGravity_mps2, 1e-12);
   // A bad envelope is named.
   p.gain_scale_min = 0.0;
   EXPECT_THAT(p.Validate(), HasSubstr("gain_scale_min = 0"));

@@ -15,8 +15,9 @@ namespace cbfnav::core {
 /// controller.preset name Tuned()).
 struct AdaptiveVelocityParams {
   /// K_v of eq. (pos_control), diagonal, N s/m. Not given by the paper: a horizontal velocity
-  /// bandwidth K_v/m of 6 rad/s on the 2 kg X500 (8.6 rad/s 30% lighter, still below the 15 rad/s
-  /// attitude loop), and a vertical loop that, closed through the m_hat law (natural frequency
+  /// bandwidth K_v/m of 6 rad/s on the 2 kg X500 (with fixed gains 8.6 rad/s 30% lighter, still
+  /// below the 15 rad/s attitude loop; gain_reference_mass_kg keeps it at 6 within +-20 % of the
+  /// mass), and a vertical loop that, closed through the m_hat law (natural frequency
   /// 9.81 / sqrt(m)), has a damping ratio of about 0.7. See docs/deviations.md.
   Eigen::Vector3d K_v_Ns_per_m{12.0, 12.0, 20.0};
   double eta_kappa_per_s = 2.5;  ///< leakage eta_kappa of eq. (kappa)

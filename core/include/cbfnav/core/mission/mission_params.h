@@ -136,7 +136,8 @@ struct MissionParams {
   // Touchdown.
   double touchdown_speed_mps = 0.1;  ///< descent speed below the landing region, m/s
   /// Horizontal gain of the touchdown's position hold u_xy = -k p_xy, 1/s. Not the paper's K:
-  /// the last 15 cm are flown blind to the DCBF and gusts push hardest relative to the pad here.
+  /// the last 20 cm (from the landing region to the pad) are flown blind to the DCBF, and gusts
+  /// push hardest relative to the pad here.
   double touchdown_position_gain_per_s = 3.0;
   /// Touchdown descends once within this of the target's axis (or after the timeout), m.
   double touchdown_alignment_m = 0.01;
