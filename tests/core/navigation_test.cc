@@ -63,7 +63,7 @@ TEST(RelativeNavigator, AlignsTheImuFrameWithTheTargetByHeading) {
 
 TEST(RelativeNavigator, AnAssumedFrameIsFlownOnButNotReportedAsSeenUntilAMarkerPose) {
   RelativeNavigator nav;
-  FramePose assumed = Seen({0.1, -0.05, -0.2}, 0.3);
+  FramePose assumed = Seen({0.0, 0.0, -0.2}, 0.3);  // 0.2 m straight above the base
   assumed.covariance.topLeftCorner<3, 3>().diagonal().setConstant(0.05 * 0.05);
   // GIVEN no IMU sample yet THEN nothing can be assumed
   EXPECT_FALSE(nav.AssumeFrame(RobotFrame::kBase, assumed, 0.0));
@@ -74,14 +74,18 @@ TEST(RelativeNavigator, AnAssumedFrameIsFlownOnButNotReportedAsSeenUntilAMarkerP
   // WHEN the base is assumed at the newest sample
   ASSERT_TRUE(nav.AssumeFrame(RobotFrame::kBase, assumed, 0.001));
   // THEN it is the base's pose, with the assumed uncertainty (0.05 m with the navigator's floor
-  // of 5 mm and the tilt's 0.01 rad times the 0.229 m range), but not from the markers
+  // of 5 mm and the tilt's 0.0055 rad times the 0.2 m range), and the tilt's share again on the
+  // level axes (the tilt error lasts, PositionCovarianceN), but not from the markers
   const auto base = nav.Frame(RobotFrame::kBase);
   ASSERT_TRUE(base.has_value());
   EXPECT_FALSE(base->from_markers);
-  EXPECT_NEAR((base->pose.p_F_D() - Eigen::Vector3d(0.1, -0.05, -0.2)).norm(), 0.0, 1e-9);
-  const double range = Eigen::Vector3d(0.1, -0.05, -0.2).norm();
+  EXPECT_NEAR((base->pose.p_F_D() - Eigen::Vector3d(0.0, 0.0, -0.2)).norm(), 0.0, 1e-9);
+  const double tilt_m = 0.0055 * 0.2;
   EXPECT_NEAR(base->position_sigma_m,
-              std::sqrt(0.05 * 0.05 + 0.005 * 0.005 + std::pow(0.01 * range, 2)), 1e-6);
+              std::sqrt(0.05 * 0.05 + 0.005 * 0.005 + 2.0 * tilt_m * tilt_m), 1e-9);
+  const Eigen::Matrix3d P_N = nav.PositionCovarianceN(RobotFrame::kBase);
+  EXPECT_NEAR(P_N(2, 2), 0.05 * 0.05 + 0.005 * 0.005 + tilt_m * tilt_m, 1e-12);  // vertical
+  EXPECT_NEAR(P_N(0, 1), 0.0, 1e-12);
   EXPECT_NEAR(*nav.HeadingOffset(RobotFrame::kBase), 0.3, 1e-9);  // yaw 0.3 in W, 0 in N
   // and a second assumption does not replace it
   EXPECT_FALSE(nav.AssumeFrame(RobotFrame::kBase, Seen({0.0, 0.0, -0.2}, 0.0), 0.001));
@@ -89,11 +93,11 @@ TEST(RelativeNavigator, AnAssumedFrameIsFlownOnButNotReportedAsSeenUntilAMarkerP
   nav.AddImu(Imu(0.002, 0.0, Eigen::Vector3d::Zero()));
   RelativePoseMeasurement m;
   m.stamp_s = 0.002;
-  m.base = Seen({0.12, -0.04, -0.2}, 0.3);
+  m.base = Seen({0.02, 0.01, -0.2}, 0.3);
   ASSERT_TRUE(nav.AddPose(m));
   // THEN the frame is seen, and the estimate moved to the marker's (its 5 mm against 50 mm)
   EXPECT_TRUE(nav.Frame(RobotFrame::kBase)->from_markers);
-  EXPECT_NEAR(nav.Frame(RobotFrame::kBase)->pose.p_F_D().x(), 0.12, 1e-3);
+  EXPECT_NEAR(nav.Frame(RobotFrame::kBase)->pose.p_F_D().x(), 0.02, 1e-3);
 }
 
 TEST(RelativeNavigator, PropagatesALatePoseWithTheImuVelocity) {
@@ -359,6 +363,45 @@ TEST(InertialFilter, TheBarometerHoldsTheVerticalWithoutFixes) {
   EXPECT_LT(held.velocity_error_mps, 0.05);
   EXPECT_LT(held.height_error_m, 0.2);
   EXPECT_NEAR(held.bias_z, 0.05, 0.01);
+}
+
+// The bias's level variance after turning by `turn_rad` at 0.5 rad/s, then hovering for
+// `after_s`, level, from a filter whose other process noise is off.
+Eigen::Matrix3d BiasVarianceAfterTurn(double turn_rad, double spread_s, double after_s) {
+  InertialFilterParams params;
+  params.accel_bias_random_walk = 0.0;
+  params.turn_spread_time_s = spread_s;
+  InertialFilter filter(params);
+  const Eigen::Matrix3d P0 = filter.covariance().block<3, 3>(3, 3);
+  const Eigen::Vector3d f(0.0, 0.0, -kGravity_mps2);
+  double heading = 0.0;
+  filter.Predict(f, YawRotation(heading), 0.001);  // the heading turned from
+  const int turn_steps = static_cast<int>(std::round(turn_rad / 0.5 / 0.001));
+  for (int k = 0; k < turn_steps + static_cast<int>(after_s / 0.001); ++k) {
+    if (k < turn_steps) heading += 0.5 * 0.001;
+    filter.Predict(f, YawRotation(heading), 0.001);
+  }
+  return filter.covariance().block<3, 3>(3, 3) - P0;
+}
+
+TEST(InertialFilter, ATurnAddsTheBiasVarianceOfTheTiltItPartsFromTheBody) {
+  const double q = InertialFilterParams{}.accel_bias_turn_walk;  // m/s^2/sqrt(rad)
+  // GIVEN a level drone that turns by 1 rad, the variance added at once
+  const Eigen::Matrix3d at_once = BiasVarianceAfterTurn(1.0, 0.0, 0.0);
+  // THEN the bias's level axes gain q^2 per radian, the vertical nothing
+  EXPECT_NEAR(at_once(0, 0), q * q, 1e-9);
+  EXPECT_NEAR(at_once(1, 1), q * q, 1e-9);
+  EXPECT_NEAR(at_once(2, 2), 0.0, 1e-12);
+  EXPECT_NEAR(at_once(0, 1), 0.0, 1e-12);
+  // and a hover adds nothing (the time random walk off)
+  EXPECT_NEAR(BiasVarianceAfterTurn(0.0, 0.0, 10.0).norm(), 0.0, 1e-15);
+  // GIVEN the same turn spread over the levelling's 5 s
+  const Eigen::Matrix3d right_after = BiasVarianceAfterTurn(1.0, 5.0, 0.0);
+  const Eigen::Matrix3d long_after = BiasVarianceAfterTurn(1.0, 5.0, 60.0);
+  // THEN after the 2 s turn less than half of it is there (1 - (5/2)(1 - e^(-2/5)) of the
+  // rate's ramp: 18 %), and once the low-pass has settled all of it
+  EXPECT_NEAR(right_after(0, 0) / (q * q), 1.0 - 2.5 * (1.0 - std::exp(-0.4)), 0.01);
+  EXPECT_NEAR(long_after(0, 0), q * q, 1e-3 * q * q);
 }
 
 }  // namespace

@@ -184,6 +184,24 @@ TEST(MissionConfig, TheBarometerIsReadAndChecked) {
               HasSubstr("imu.barometer.altitude: unknown key"));
 }
 
+TEST(MissionConfig, TheNavigatorsTurnNoiseIsReadAndChecked) {
+  const auto filter = [](const std::string& yaml) {
+    return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir)
+        .autopilot.navigation.filter;
+  };
+  EXPECT_EQ(filter("").accel_bias_turn_walk, 0.15);
+  EXPECT_EQ(filter("").turn_spread_time_s, 5.0);
+  const core::InertialFilterParams read = filter(
+      "navigation: {filter: {accel_bias_turn_walk_mps2_per_sqrt_rad: 0.2, "
+      "turn_spread_time_s: 0}}\n");
+  EXPECT_EQ(read.accel_bias_turn_walk, 0.2);
+  EXPECT_EQ(read.turn_spread_time_s, 0.0);
+  EXPECT_THAT(MissionConfigError("navigation: {filter: {accel_bias_turn_walk_mps2_per_sqrt_rad: -1}}"),
+              HasSubstr("accel_bias_turn_walk = -1"));
+  EXPECT_THAT(MissionConfigError("navigation: {filter: {turn_spread_time_s: 1000}}"),
+              HasSubstr("turn_spread_time_s = 1000"));
+}
+
 TEST(MissionConfig, AnUnknownFilterOrBackendIsAnErrorWhenTheMissionIsBuilt) {
   MissionScenario s =
       ParseMissionScenario("sensing: ideal\nfilter: {backend: gurobi}", "test.yaml", kConfigsDir);

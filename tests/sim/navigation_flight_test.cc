@@ -107,12 +107,11 @@ TEST(NavigationFlight, TheReplayIsTheMission) {
 }
 
 // The navigator's error in the frame flown (W, then T) of [position; velocity], with the
-// covariance it claims: the filter's, rotated from N into F, plus what the uncertainty of F's
-// attitude in N makes of each vector. That rotation error dphi (R_F^N true = Exp(dphi) R_F^N) has
-// the variances the navigator reports with the pose (Frame(): the flight controller's tilt,
-// attitude_sigma_rad, about x and y, F's heading about z) and turns x_F into x_F - dphi x x_F:
-// J = [[p_F]x; [v_F]x]. The heading and the tilt are uncorrelated with the filter's other states
-// (no process or measurement term couples them).
+// covariance it claims: its [y_F; v] covariance (the filter's, with the tilt's share of y_F,
+// PositionCovarianceN) rotated from N into F, plus what the uncertainty of F's heading in N makes
+// of each vector. That heading error dpsi (R_F^N true = Exp(dpsi z) R_F^N) turns x_F into
+// x_F - dpsi z x x_F: J = [[p_F]x z; [v_F]x z]. The heading is uncorrelated with the filter's
+// other states (no process or measurement term couples them).
 struct NavigationError {
   Vector6d e;
   Matrix6d P;
@@ -143,21 +142,15 @@ std::optional<NavigationError> ErrorInFlownFrame(const FlightStep& step) {
   const int y = 6 + 4 * f, v = 0;  // x = [v, b, y_W, psi_W, y_T, psi_T] (inertial_filter.h)
   const core::InertialFilter::Covariance& P = filter.covariance();
   Matrix6d P_N;
-  P_N << P.block<3, 3>(y, y), P.block<3, 3>(y, v), P.block<3, 3>(v, y), P.block<3, 3>(v, v);
+  P_N << nav.PositionCovarianceN(frame), P.block<3, 3>(y, v), P.block<3, 3>(v, y),
+      P.block<3, 3>(v, v);
   Matrix6d R = Matrix6d::Zero();
   R.topLeftCorner<3, 3>() = R.bottomRightCorner<3, 3>() = core::YawRotation(filter.heading_rad(f));
-  Eigen::Matrix<double, 6, 3> J;
-  J << Skew(p_F), Skew(v_F);
-  const Eigen::Vector3d var_phi = pose->pose.covariance.diagonal().tail<3>();
-  out.P = R * P_N * R.transpose() + J * var_phi.asDiagonal() * J.transpose();
+  Vector6d J;
+  J << Skew(p_F).col(2), Skew(v_F).col(2);
+  out.P = R * P_N * R.transpose() + filter.heading_variance(f) * J * J.transpose();
   out.position_sigma_m = pose->position_sigma_m;
   return out;
-}
-
-// Quantile p of chi-square with k degrees of freedom (Wilson-Hilferty: within 0.1 % for k > 100).
-double ChiSquareQuantile(double k, double z_p) {
-  const double c = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - c + z_p * std::sqrt(c), 3);
 }
 
 // The autocorrelation of the whitened errors at `lag` samples, pooled over flights and axes.
@@ -170,18 +163,57 @@ double Autocorrelation(const std::vector<std::vector<Vector6d>>& flights, std::s
   return sum / sum0;
 }
 
-// Position steps between NEES samples: 2 s (the whitened errors' autocorrelation is printed).
+// Position steps between NEES samples: 2 s.
 constexpr int kDecimation = 200;
 
+// A time average over flights, with its standard error by batch means: the samples of one flight
+// are not independent (the whitened errors correlate for tens of seconds: the flight
+// controller's tilt error), the flights are. So each flight is one batch, and the spread of the
+// flights' sums about the mean gives the variance of the mean (the ratio estimator's).
+class FlightAverage {
+ public:
+  void Add(double x) { flight_sum_ += x, ++flight_n_; }
+  void EndFlight() {
+    if (flight_n_ > 0) sums_.push_back(flight_sum_), counts_.push_back(flight_n_);
+    flight_sum_ = 0.0, flight_n_ = 0;
+  }
+  double mean() const {
+    double s = 0.0, n = 0.0;
+    for (std::size_t i = 0; i < sums_.size(); ++i) s += sums_[i], n += counts_[i];
+    return n > 0.0 ? s / n : 0.0;
+  }
+  double standard_error() const {
+    const double m = mean();
+    const double k = static_cast<double>(sums_.size());
+    double spread = 0.0, n = 0.0;
+    for (std::size_t i = 0; i < sums_.size(); ++i) {
+      spread += std::pow(sums_[i] - m * counts_[i], 2);
+      n += counts_[i];
+    }
+    return k > 1.0 ? std::sqrt(k / (k - 1.0) * spread) / n : INFINITY;
+  }
+  int flights() const { return static_cast<int>(sums_.size()); }
+  int samples() const {
+    int n = 0;
+    for (int c : counts_) n += c;
+    return n;
+  }
+
+ private:
+  std::vector<double> sums_;
+  std::vector<int> counts_;
+  double flight_sum_ = 0.0;
+  int flight_n_ = 0;
+};
+
 struct NeesStats {
-  int samples = 0;
-  double nees = 0.0, nees_position = 0.0, nees_velocity = 0.0;
-  double sigma_ratio = 0.0;  // |e_p|^2 / (3 position_sigma_m^2)
+  FlightAverage nees, nees_position, nees_velocity;
+  FlightAverage sigma_ratio;  // |e_p|^2 / (3 position_sigma_m^2)
   std::vector<std::vector<Vector6d>> whitened;  // every position step, per flight
 };
 
-// The navigator's NEES on both settings, ideal sensing, seeds [first, last], time-averaged over
-// samples kDecimation position steps apart from the first pose of the frame flown to touchdown.
+// The navigator's NEES on both settings, ideal sensing, seeds [first, last], sampled every
+// kDecimation position steps from the first pose of the frame flown to touchdown.
 NeesStats FlightNees(std::uint64_t first_seed, std::uint64_t last_seed,
                      const std::function<void(MissionScenario*)>& modify = {}) {
   NeesStats out;
@@ -202,94 +234,59 @@ NeesStats FlightNees(std::uint64_t first_seed, std::uint64_t last_seed,
         w.push_back(llt.matrixL().solve(error->e));
         if (step++ % kDecimation != 0) return;
         const Vector6d& e = error->e;
-        out.nees += w.back().squaredNorm();
-        out.nees_position +=
-            e.head<3>().dot(error->P.topLeftCorner<3, 3>().ldlt().solve(e.head<3>()));
-        out.nees_velocity +=
-            e.tail<3>().dot(error->P.bottomRightCorner<3, 3>().ldlt().solve(e.tail<3>()));
-        out.sigma_ratio += e.head<3>().squaredNorm() / (3.0 * std::pow(error->position_sigma_m, 2));
-        ++out.samples;
+        out.nees.Add(w.back().squaredNorm());
+        out.nees_position.Add(
+            e.head<3>().dot(error->P.topLeftCorner<3, 3>().ldlt().solve(e.head<3>())));
+        out.nees_velocity.Add(
+            e.tail<3>().dot(error->P.bottomRightCorner<3, 3>().ldlt().solve(e.tail<3>())));
+        out.sigma_ratio.Add(e.head<3>().squaredNorm() / (3.0 * std::pow(error->position_sigma_m, 2)));
       });
+      for (FlightAverage* a : {&out.nees, &out.nees_position, &out.nees_velocity, &out.sigma_ratio}) {
+        a->EndFlight();
+      }
       out.whitened.push_back(std::move(w));
     }
   }
-  const double n = std::max(out.samples, 1);
-  out.nees /= n, out.nees_position /= n, out.nees_velocity /= n, out.sigma_ratio /= n;
-  std::printf("NEES over %d samples: %.3f (6 dof); position %.3f (3 dof), velocity %.3f (3 dof); "
-              "|e_p|^2 / (3 position_sigma_m^2) %.3f; whitened autocorrelation at 0.1 s %.2f, "
-              "1 s %.2f, 2 s %.2f, 5 s %.2f\n",
-              out.samples, out.nees, out.nees_position, out.nees_velocity, out.sigma_ratio,
-              Autocorrelation(out.whitened, 10), Autocorrelation(out.whitened, 100),
-              Autocorrelation(out.whitened, 200), Autocorrelation(out.whitened, 500));
+  std::printf("NEES over %d flights, %d samples: %.3f +- %.3f (6 dof); position %.3f +- %.3f "
+              "(3 dof), velocity %.3f +- %.3f (3 dof); |e_p|^2 / (3 position_sigma_m^2) %.3f; "
+              "whitened autocorrelation at 0.1 s %.2f, 1 s %.2f, 2 s %.2f, 5 s %.2f, 10 s %.2f\n",
+              out.nees.flights(), out.nees.samples(), out.nees.mean(), out.nees.standard_error(),
+              out.nees_position.mean(), out.nees_position.standard_error(),
+              out.nees_velocity.mean(), out.nees_velocity.standard_error(),
+              out.sigma_ratio.mean(), Autocorrelation(out.whitened, 10),
+              Autocorrelation(out.whitened, 100), Autocorrelation(out.whitened, 200),
+              Autocorrelation(out.whitened, 500), Autocorrelation(out.whitened, 1000));
   return out;
 }
 
-// The 95 % two-sided interval of the average of n chi-square(dof) samples: chi-square(dof n) / n
-// with n the effective number of samples. Samples kDecimation steps apart are not independent
-// (the whitened errors still correlate at about 0.4 after 2 s); for Gaussian errors whose
-// components correlate at rho, their squares correlate at rho^2, and an AR(1) sequence of
-// correlation r carries as much about its mean as n (1 - r) / (1 + r) independent samples.
-std::pair<double, double> NeesInterval(double dof, const NeesStats& stats) {
-  const double rho = std::clamp(Autocorrelation(stats.whitened, kDecimation), 0.0, 0.95);
-  const double r = rho * rho;
-  const double n = std::max(1.0, stats.samples * (1.0 - r) / (1.0 + r));
-  return {ChiSquareQuantile(dof * n, -1.959964) / n, ChiSquareQuantile(dof * n, 1.959964) / n};
+// Consistent: the average's 95 % interval, by its batch-means standard error, holds the degrees
+// of freedom, and is narrow enough to tell (half-width at most `resolution`).
+void ExpectConsistent(const FlightAverage& a, double dof, double resolution, const char* what) {
+  const double half = 1.96 * a.standard_error();
+  EXPECT_LT(half, resolution) << what << ": too few flights to tell";
+  EXPECT_GT(a.mean() + half, dof) << what << ": conservative";
+  EXPECT_LT(a.mean() - half, dof) << what << ": overconfident";
 }
 
-// The requirement, as configured. It FAILS today (docs/navigation.md, "Measured"):
-// seeds 11-18, 321 samples 2 s apart: NEES 7.28 against [5.6, 6.4] (7.44 before the barometer
-// was on by default); position 1.60 (3 dof: conservative), velocity 5.67 (3 dof: overconfident
-// by 2 in variance); the mission's scalar
-// |e_p|^2 / (3 position_sigma_m^2) is 4.3, as position_sigma_m leaves out the tilt's share
-// (range x attitude_sigma_rad) of the position in F. The velocity's overconfidence is the flight
-// controller's tilt error wandering (the gyroscope's misalignment and bias through its levelling,
-// DISABLED_NeesDiagnosis; the filter's velocity noise, the accelerometer's alone, leaves it out):
-// VelocityIsConsistentWith... shows a white density that covers it. Enable once the filter
-// models it (docs/navigation.md names what was tried).
-TEST(NavigationFlight, DISABLED_NeesIsConsistentOnThePaperSettings) {
+// The seeds of the consistency test: none was used to choose the filter's noise (seeds 1-8).
+constexpr std::uint64_t kFirstSeed = 11, kLastSeed = 34;
+
+TEST(NavigationFlight, NeesIsConsistentOnThePaperSettings) {
   // GIVEN the paper's two settings, ideal sensing (30 Hz, 50 ms latency) and the MEMS IMU, on
-  // seeds the filter was not tuned on, flown until touchdown
-  const NeesStats stats = FlightNees(11, 18);
-  // THEN the time-averaged NEES of [position; velocity] (6 degrees of freedom) lies in the 95 %
-  // two-sided interval of chi-square(6 N) / N over the N decimated samples
-  ASSERT_GT(stats.samples, 100);
-  const auto [lo, hi] = NeesInterval(6.0, stats);
-  EXPECT_GT(stats.nees, lo);
-  EXPECT_LT(stats.nees, hi);
-  // and the position uncertainty the mission reads does not understate the error
-  EXPECT_LT(stats.sigma_ratio, NeesInterval(3.0, stats).second / 3.0);
-}
-
-TEST(NavigationFlight, ThePositionFlownOnIsNotOverconfident) {
-  // GIVEN the paper's settings flown as above, seeds 11-18
-  const NeesStats stats = FlightNees(11, 18);
-  ASSERT_GT(stats.samples, 100);
-  // THEN the position in the frame flown, against the covariance the navigator reports with the
-  // pose (position and attitude), is within its error bars: the position NEES (3 degrees of
-  // freedom) is not above its 95 % interval (1.69 measured: conservative, below it)
-  EXPECT_LT(stats.nees_position, NeesInterval(3.0, stats).second);
-  // and the samples 2 s apart are nearly independent
-  EXPECT_LT(Autocorrelation(stats.whitened, kDecimation), 0.25);
-}
-
-TEST(NavigationFlight, VelocityIsConsistentWithTheTiltWanderInTheFiltersNoise) {
-  // GIVEN the filter's velocity noise raised from the accelerometer's density by
-  // g N_g tau_tilt = 0.012 m/s^2/sqrt(Hz), a white density the size of the flight controller's
-  // tilt wander (first derived from the gyroscope's noise; DISABLED_NeesDiagnosis shows that
-  // the wander comes from its misalignment and bias, so the size is right, not the mechanism)
-  const NeesStats stats = FlightNees(11, 14, [](MissionScenario* s) {
-    const ImuParams& imu = s->sim.imu;
-    const double wander =
-        core::kGravity_mps2 * imu.gyro.noise_density * imu.attitude.tilt_time_constant_s;
-    double& density = s->autopilot.navigation.filter.accel_noise_density;
-    density = std::hypot(density, wander);
-  });
-  ASSERT_GT(stats.samples, 50);
-  // THEN the velocity's NEES (3 degrees of freedom) lies in its 95 % interval (3.14 measured; the
-  // samples correlate at 0.46, so 163 of them count as 106: [2.55, 3.48])
-  const auto [lo, hi] = NeesInterval(3.0, stats);
-  EXPECT_GT(stats.nees_velocity, lo);
-  EXPECT_LT(stats.nees_velocity, hi);
+  // 24 seeds each (48 flights) that the filter was not tuned on, flown until touchdown
+  const NeesStats stats = FlightNees(kFirstSeed, kLastSeed);
+  ASSERT_EQ(stats.nees.flights(), 48);
+  // THEN the average NEES of [position; velocity] (6 degrees of freedom) is 6 within its 95 %
+  // interval, and so are the position's and the velocity's (3 each); the intervals are narrow
+  // enough to reject the filter of 2026-12-24, without the turns' noise and with the tilt at
+  // 0.01 rad (DISABLED_NeesDiagnosis: 7.54 +- 0.50, the position's 1.37, the velocity's 6.32)
+  ExpectConsistent(stats.nees, 6.0, 1.2, "position and velocity");
+  ExpectConsistent(stats.nees_position, 3.0, 0.8, "position");
+  ExpectConsistent(stats.nees_velocity, 3.0, 0.8, "velocity");
+  // and the position uncertainty the mission reads does not understate the error: the scalar
+  // sigma bounds the error on its largest axis, so the ratio is at most 1 and more than that only
+  // by the average's own uncertainty
+  EXPECT_LT(stats.sigma_ratio.mean() - 1.96 * stats.sigma_ratio.standard_error(), 1.0);
 }
 
 // Without the IMU's errors (the flight controller's attitude then exact) the filter's own
@@ -303,40 +300,41 @@ void WithoutImuErrors(MissionScenario* s) {
 
 TEST(NavigationFlight, WithAPerfectImuTheFilterIsNotOverconfident) {
   const NeesStats stats = FlightNees(11, 14, WithoutImuErrors);
-  ASSERT_GT(stats.samples, 50);
-  // 2.20 measured: conservative (the measurement noise floors and the tilt allowance)
-  EXPECT_LT(stats.nees, NeesInterval(6.0, stats).second);
+  ASSERT_GT(stats.nees.samples(), 50);
+  EXPECT_LT(stats.nees.mean() - 1.96 * stats.nees.standard_error(), 6.0);
 }
 
-// A tool, not a check: prints the NEES with the IMU's errors removed in turn, the table in
-// docs/navigation.md ("Measured"). Run with --gtest_also_run_disabled_tests.
+// A tool, not a check: prints the NEES with the IMU's errors removed in turn, and with the
+// filter's allowances for them removed: the tables in docs/navigation.md ("Measured"). Run with
+// --gtest_also_run_disabled_tests.
 TEST(NavigationFlight, DISABLED_NeesDiagnosis) {
-  std::printf("as configured:\n");
-  FlightNees(11, 14);
-  std::printf("accelerometer without bias, scale and misalignment (no tilt error from them):\n");
-  FlightNees(11, 14, [](MissionScenario* s) {
-    s->sim.imu.accel.turn_on_bias_sigma = s->sim.imu.accel.bias_random_walk = 0.0;
-    s->sim.imu.accel.scale_error_sigma = s->sim.imu.accel.misalignment_sigma_rad = 0.0;
+  const auto run = [](const char* what, const std::function<void(MissionScenario*)>& modify) {
+    std::printf("%s:\n", what);
+    FlightNees(kFirstSeed, kLastSeed, modify);
+  };
+  run("as configured", {});
+  run("the filter without the turns' bias noise", [](MissionScenario* s) {
+    s->autopilot.navigation.filter.accel_bias_turn_walk = 0.0;
   });
-  std::printf("gyroscope without noise:\n");
-  FlightNees(11, 14, [](MissionScenario* s) { s->sim.imu.gyro.noise_density = 0.0; });
-  std::printf("gyroscope without bias:\n");
-  FlightNees(11, 14, [](MissionScenario* s) {
-    s->sim.imu.gyro.turn_on_bias_sigma = s->sim.imu.gyro.bias_random_walk = 0.0;
+  run("the filter's turn noise added at once (no spread over the levelling)",
+      [](MissionScenario* s) { s->autopilot.navigation.filter.turn_spread_time_s = 0.0; });
+  run("attitude_sigma 0.01 rad (before 2026-12-25)", [](MissionScenario* s) {
+    s->autopilot.navigation.attitude_sigma_rad = 0.01;
   });
-  std::printf("gyroscope without scale error:\n");
-  FlightNees(11, 14, [](MissionScenario* s) { s->sim.imu.gyro.scale_error_sigma = 0.0; });
-  std::printf("gyroscope without misalignment:\n");
-  FlightNees(11, 14, [](MissionScenario* s) { s->sim.imu.gyro.misalignment_sigma_rad = 0.0; });
-  std::printf("gyroscope without bias, scale error and misalignment (its noise kept):\n");
-  FlightNees(11, 14, [](MissionScenario* s) {
-    s->sim.imu.gyro.turn_on_bias_sigma = s->sim.imu.gyro.bias_random_walk = 0.0;
-    s->sim.imu.gyro.scale_error_sigma = s->sim.imu.gyro.misalignment_sigma_rad = 0.0;
+  run("the filter of 2026-12-24 (no turn noise, attitude_sigma 0.01 rad)", [](MissionScenario* s) {
+    s->autopilot.navigation.filter.accel_bias_turn_walk = 0.0;
+    s->autopilot.navigation.attitude_sigma_rad = 0.01;
   });
-  std::printf("perfect IMU (no errors at all):\n");
-  FlightNees(11, 14, WithoutImuErrors);
-  std::printf("no wind:\n");
-  FlightNees(11, 14, [](MissionScenario* s) {
+  run("gyroscope without misalignment", [](MissionScenario* s) {
+    s->sim.imu.gyro.misalignment_sigma_rad = 0.0;
+  });
+  run("gyroscope without bias, scale error and misalignment (its noise kept)",
+      [](MissionScenario* s) {
+        s->sim.imu.gyro.turn_on_bias_sigma = s->sim.imu.gyro.bias_random_walk = 0.0;
+        s->sim.imu.gyro.scale_error_sigma = s->sim.imu.gyro.misalignment_sigma_rad = 0.0;
+      });
+  run("perfect IMU (no errors at all)", WithoutImuErrors);
+  run("no wind", [](MissionScenario* s) {
     s->sim.wind.mean_speed_mps = 0.0;
     s->sim.wind.turbulence = false;
   });

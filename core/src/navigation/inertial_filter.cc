@@ -17,6 +17,8 @@ std::string InertialFilterParams::Validate() const {
       .InRange("accel_bias_random_walk", accel_bias_random_walk, 0.0, 10.0)
       .InRange("heading_random_walk", heading_random_walk, 0.0, 1.0)
       .InRange("baro_bias_random_walk", baro_bias_random_walk, 0.0, 10.0)
+      .InRange("accel_bias_turn_walk", accel_bias_turn_walk, 0.0, 10.0)
+      .InRange("turn_spread_time_s", turn_spread_time_s, 0.0, 100.0)
       .InRange("initial_velocity_sigma_mps", initial_velocity_sigma_mps, 1e-6, 100.0)
       .InRange("initial_accel_bias_sigma", initial_accel_bias_sigma, 1e-6, 100.0)
       .message();
@@ -32,6 +34,8 @@ InertialFilter::InertialFilter(const InertialFilterParams& params) : params_(par
 void InertialFilter::Reset() {
   x_.setZero();
   P_.setZero();
+  has_heading_ = false;
+  turn_rate_radps_ = 0.0;
   P_.block<3, 3>(kVelocity, kVelocity).diagonal().setConstant(
       params_.initial_velocity_sigma_mps * params_.initial_velocity_sigma_mps);
   P_.block<3, 3>(kBias, kBias).diagonal().setConstant(params_.initial_accel_bias_sigma *
@@ -70,6 +74,27 @@ void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& 
   for (int f = 0; f < kFrames; ++f) P_(FrameIndex(f) + 3, FrameIndex(f) + 3) += q_psi;
   P_(kBaroOffset, kBaroOffset) +=
       params_.baro_bias_random_walk * params_.baro_bias_random_walk * dt_s;
+  AddTurnNoise(R_N_D, dt_s);
+}
+
+void InertialFilter::AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s) {
+  const double heading = HeadingOf(R_N_D);
+  const double turned = has_heading_ ? std::abs(WrapAngle(heading - last_heading_rad_)) : 0.0;
+  last_heading_rad_ = heading;
+  has_heading_ = true;
+  if (params_.accel_bias_turn_walk <= 0.0 || dt_s <= 0.0) return;
+  double spread_rad = turned;
+  if (params_.turn_spread_time_s > 0.0) {
+    const double a = std::min(1.0, dt_s / params_.turn_spread_time_s);
+    turn_rate_radps_ += a * (turned / dt_s - turn_rate_radps_);
+    spread_rad = turn_rate_radps_ * dt_s;
+  }
+  // The level axes of N, seen in D (I minus N's vertical in D, down_D down_D^T): the tilt's
+  // acceleration error is horizontal.
+  const Eigen::Vector3d down_D = R_N_D.row(2).transpose();
+  const Eigen::Matrix3d level_D = Eigen::Matrix3d::Identity() - down_D * down_D.transpose();
+  P_.block<3, 3>(kBias, kBias) +=
+      (params_.accel_bias_turn_walk * params_.accel_bias_turn_walk * spread_rad) * level_D;
 }
 
 void InertialFilter::UpdateBarometer(double altitude_m, double sigma_m) {

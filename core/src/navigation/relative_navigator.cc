@@ -209,7 +209,7 @@ std::optional<StampedFramePose> RelativeNavigator::Frame(RobotFrame frame) const
   out.from_markers = tracks_[f].measured;
   out.pose.q_D_F = Eigen::Quaterniond(R_D_F);
   out.pose.p_D_F = -R_D_N * filter_.y_N(f);
-  const Eigen::Matrix3d P_y = filter_.position_covariance(f);
+  const Eigen::Matrix3d P_y = PositionCovarianceN(frame);
   out.pose.covariance.setZero();
   out.pose.covariance.topLeftCorner<3, 3>() = R_D_N * P_y * R_D_N.transpose();
   const double var_tilt = params_.attitude_sigma_rad * params_.attitude_sigma_rad;
@@ -221,6 +221,18 @@ std::optional<StampedFramePose> RelativeNavigator::Frame(RobotFrame frame) const
   eigen.computeDirect(P_y, Eigen::EigenvaluesOnly);
   out.position_sigma_m = std::sqrt(std::max(eigen.eigenvalues().maxCoeff(), 0.0));
   return out;
+}
+
+Eigen::Matrix3d RelativeNavigator::PositionCovarianceN(RobotFrame frame) const {
+  const int f = IndexOf(frame);
+  if (!tracks_[f].seen) return Eigen::Matrix3d::Zero();
+  // A tilt dphi about N's level axes moves the measured y_F by dphi x y_F. The filter took it as
+  // white noise on each pose, but it holds for many of them, so its share is added back whole.
+  const Eigen::Vector3d y = filter_.y_N(f);
+  Eigen::Matrix<double, 3, 2> J;  // d(dphi x y) / d(dphi_x, dphi_y): -[y]x, first two columns
+  J << 0.0, y.z(), -y.z(), 0.0, y.y(), -y.x();
+  const double var_tilt = params_.attitude_sigma_rad * params_.attitude_sigma_rad;
+  return filter_.position_covariance(f) + var_tilt * J * J.transpose();
 }
 
 InertialState RelativeNavigator::StateIn(RobotFrame frame) const {

@@ -151,6 +151,8 @@ void ReadNavigation(config::YamlFields f, core::RelativeNavigatorParams* p) {
   core::InertialFilterParams& k = p->filter;
   filter.Number("accel_noise_density_mps2_per_sqrt_hz", &k.accel_noise_density);
   filter.Number("accel_bias_random_walk_mps2_per_sqrt_s", &k.accel_bias_random_walk);
+  filter.Number("accel_bias_turn_walk_mps2_per_sqrt_rad", &k.accel_bias_turn_walk);
+  filter.Number("turn_spread_time_s", &k.turn_spread_time_s);
   double heading_rw_deg = k.heading_random_walk / kRadPerDeg;
   filter.Number("heading_random_walk_deg_per_sqrt_s", &heading_rw_deg);
   k.heading_random_walk = heading_rw_deg * kRadPerDeg;

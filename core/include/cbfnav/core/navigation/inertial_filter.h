@@ -20,6 +20,14 @@ struct InertialFilterParams {
   /// Random walk of the barometer's reading against the truth, m/sqrt(s) (its states are
   /// updated only when barometer samples come).
   double baro_bias_random_walk = 0.01;
+  /// Random walk of the bias's level part per radian of heading turned, m/s^2/sqrt(rad). The
+  /// flight controller's tilt error is fixed in N while the bias is fixed in D, so a turn parts
+  /// them; and the gyroscope's cross-axis error turns a yaw turn into a tilt. Both grow with the
+  /// angle turned, not with time (docs/navigation.md, "The turns").
+  double accel_bias_turn_walk = 0.15;
+  /// Over how long after a turn that variance is added, s: the flight controller's levelling
+  /// moves the tilt for about its time constant after the turn ends (0: at once).
+  double turn_spread_time_s = 5.0;
   double initial_velocity_sigma_mps = 0.1;   ///< at the first IMU sample
   double initial_accel_bias_sigma = 0.05;    ///< m/s^2, per axis
 
@@ -96,8 +104,12 @@ class InertialFilter {
   static constexpr int kHeight = 14;
   static constexpr int kBaroOffset = 15;
   static constexpr int FrameIndex(int f) { return 6 + 4 * f; }
+  void AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s);
 
   InertialFilterParams params_;
+  double last_heading_rad_ = 0.0;
+  bool has_heading_ = false;
+  double turn_rate_radps_ = 0.0;  // |heading rate|, low-passed over turn_spread_time_s
   State x_;
   Covariance P_;
 };

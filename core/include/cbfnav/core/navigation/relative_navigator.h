@@ -25,8 +25,10 @@ struct RelativeNavigatorParams {
   /// from the measurement. 25 passes all but 1 in 20,000 consistent poses. 0: no gate.
   double innovation_gate_nis = 25.0;
   /// The flight controller's tilt error (1 sigma), rad: it turns a marker's range into position
-  /// error when the pose is rotated into N.
-  double attitude_sigma_rad = 0.01;
+  /// error when the pose is rotated into N. That error lasts 10 s and more, so the filter cannot
+  /// average it out: Frame() adds it to the position's uncertainty (docs/navigation.md, "The
+  /// tilt's share").
+  double attitude_sigma_rad = 0.0055;
   /// Floors on a marker pose's noise, its covariance may be optimistic or missing: m, rad.
   double min_position_sigma_m = 0.005;
   double min_heading_sigma_rad = 0.01;
@@ -73,6 +75,10 @@ class RelativeNavigator {
   /// The latest IMU state expressed in F: the filter's velocity, the flight controller's attitude
   /// (identity heading offset before F is first seen), the gyroscope's rate.
   InertialState StateIn(RobotFrame frame) const;
+
+  /// The uncertainty of y_F = p_N^D - p_N^F, in N: the filter's, plus the flight controller's
+  /// tilt error times the range about N's level axes. Zero before F is first seen.
+  Eigen::Matrix3d PositionCovarianceN(RobotFrame frame) const;
 
   /// R_F^N's heading, rad; nullopt before F is first seen.
   std::optional<double> HeadingOffset(RobotFrame frame) const;
