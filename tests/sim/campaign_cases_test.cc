@@ -3,12 +3,12 @@
 // the property holds with the default and is not a given of the run without it.
 //  - The landing region (docs/deviations.md, "The landing region"): the landing hands over to
 //    the touchdown 8 cm above K3, where the DCBF's funnel is still 2.9 cm wide, not 2 cm above
-//    it, where it is 1.4 cm wide and a gust's drift is a violation. Seed 3, 5.0-5.3 m/s of mean
+//    it, where it is 1.4 cm wide and a gust's drift is a violation. Seed 3, 5.0-5.8 m/s of mean
 //    wind with turbulence.
 //  - The velocity gains scaled with the mass estimate (docs/deviations.md): light drones with
 //    heavy inertia oscillated in the rect_fov ascent and took the base's array out of the image.
-//    Seed 4, mass 0.81-0.82 and inertia 1.02-1.19 times the controller's. Since the navigator's
-//    turn noise (2026-12-25) the fixed gains' dips are shallower (-0.04 to -0.06 rad, no longer
+//    Seed 4, mass 0.81-0.84 and inertia 1.09-1.19 times the controller's. Since the navigator's
+//    turn noise (2026-12-25) the fixed gains' dips are shallower (-0.04 to -0.05 rad, no longer
 //    below -0.05 on three runs of the seed), but it is still these drones that dip.
 #include <string>
 
@@ -30,7 +30,7 @@ CampaignConfig RobustRectFov(int seed) {
   return c;
 }
 
-constexpr int kWindyLandings[] = {308, 595, 783};  // seed 3
+constexpr int kWindyLandings[] = {17, 302, 308};  // seed 3
 
 TEST(LandingRegion, TheFunnelHoldsInWindDownToTheTouchdown) {
   const CampaignConfig c = RobustRectFov(3);
@@ -51,7 +51,7 @@ TEST(LandingRegion, TwoCentimetresAboveK3TheFunnelIsNarrowerThanTheGustsMoveTheD
   }
 }
 
-constexpr int kLightDrones[] = {425, 514, 525};  // seed 4
+constexpr int kLightDrones[] = {161, 425, 617};  // seed 4
 
 TEST(MassScaledGains, ALightDroneKeepsTheBaseInViewWhileAscending) {
   const CampaignConfig c = RobustRectFov(4);

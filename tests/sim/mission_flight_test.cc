@@ -88,7 +88,9 @@ TEST_P(IdealSensingFlight, EveryBackendLandsAndTheTrajectoriesAgree) {
     SCOPED_TRACE(backend);
     ExpectLandedLikeThePaper(r);
     EXPECT_EQ(r.filter_status_counts.count("hold"), 0u);
-    // Same seed, same world: in the air the trajectories differ only by the solvers' tolerances.
+    // Same seed, same world: in the air the trajectories differ only by the solvers' tolerances
+    // (4e-7 m/s in the command at the first difference), which the closed loop carries through
+    // the flight: at most 0.22 mm on setting 2 with the IMU noise of 2026-12-25 (0.1 mm before).
     // From touchdown on, contact and the land detector's thresholds make micrometres into
     // different step counts, so only where the drone lands is compared there.
     const std::size_t n = std::min(r.rows.size(), analytic.rows.size());
@@ -100,7 +102,7 @@ TEST_P(IdealSensingFlight, EveryBackendLandsAndTheTrajectoriesAgree) {
       }
       worst_m = std::max(worst_m, (r.rows[k].p_W_D_true - analytic.rows[k].p_W_D_true).norm());
     }
-    EXPECT_LT(worst_m, 1e-4);
+    EXPECT_LT(worst_m, 5e-4);
     EXPECT_NEAR(r.landing_error_m, analytic.landing_error_m, 0.005);
   }
 }

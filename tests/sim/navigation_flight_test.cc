@@ -279,7 +279,7 @@ TEST(NavigationFlight, NeesIsConsistentOnThePaperSettings) {
   // THEN the average NEES of [position; velocity] (6 degrees of freedom) is 6 within its 95 %
   // interval, and so are the position's and the velocity's (3 each); the intervals are narrow
   // enough to reject the filter of 2026-12-24, without the turns' noise and with the tilt at
-  // 0.01 rad (DISABLED_NeesDiagnosis: 7.54 +- 0.50, the position's 1.37, the velocity's 6.32)
+  // 0.01 rad (DISABLED_NeesDiagnosis: 7.62 +- 0.54, the position's 1.38, the velocity's 6.40)
   ExpectConsistent(stats.nees, 6.0, 1.2, "position and velocity");
   ExpectConsistent(stats.nees_position, 3.0, 0.8, "position");
   ExpectConsistent(stats.nees_velocity, 3.0, 0.8, "velocity");

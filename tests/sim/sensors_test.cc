@@ -178,6 +178,32 @@ TEST(ImuSensor, DrawsTheTurnOnBiasPerRunFromItsSeed) {
   EXPECT_NE(biases[0], biases[1]);
 }
 
+TEST(ImuSensor, TheBiasesWalkAtTheirDataSheetRateInSteps100HzApart) {
+  // GIVEN the drone at rest and only the accelerometer's bias random walk, 300 seeds
+  RestingPlant rest(0.0);
+  ImuParams p = NoiseOnly();
+  p.accel.noise_density = 0.0;
+  p.accel.bias_random_walk = 1e-3;  // m/s^2/sqrt(s)
+  double sum2 = 0.0;
+  int runs = 0, moves = 0;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    p.seed = seed;
+    ImuSensor imu(p);
+    Eigen::Vector3d last = imu.accel_bias_D();
+    for (int k = 0; k <= 4000; ++k) {
+      ASSERT_TRUE(imu.Poll(k * 0.001, rest.plant()));
+      if (seed == 1 && imu.accel_bias_D() != last) ++moves;
+      last = imu.accel_bias_D();
+    }
+    sum2 += imu.accel_bias_D().squaredNorm() / 3.0;
+    ++runs;
+  }
+  // THEN after 4 s each axis has spread by 1e-3 sqrt(4) = 2e-3 m/s^2 (within 10 %: 900 axes)
+  EXPECT_NEAR(std::sqrt(sum2 / runs), 2e-3, 2e-4);
+  // and it moved 400 times in the 4000 samples, every 10 ms
+  EXPECT_EQ(moves, 400);
+}
+
 TEST(ImuSensor, TheFlightControllerLevelsItsAttitudeToItsAccelerometer) {
   // GIVEN the BMI088's errors (its bias and misalignment tilt the gravity it measures), at rest
   RestingPlant rest(0.0);

@@ -78,9 +78,14 @@ void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& 
 }
 
 void InertialFilter::AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s) {
-  const double heading = HeadingOf(R_N_D);
-  const double turned = has_heading_ ? std::abs(WrapAngle(heading - last_heading_rad_)) : 0.0;
-  last_heading_rad_ = heading;
+  // The angle turned about N's vertical since the last sample, from the body x axis's level
+  // projection: |sin| of the angle between the two, which is the angle for the milliradians of
+  // one IMU step (and needs no atan2 at 1 kHz).
+  const Eigen::Vector2d heading_now(R_N_D(0, 0), R_N_D(1, 0));
+  const double norms2 = heading_now.squaredNorm() * last_heading_.squaredNorm();
+  const double cross = last_heading_.x() * heading_now.y() - last_heading_.y() * heading_now.x();
+  const double turned = has_heading_ && norms2 > 1e-12 ? std::abs(cross) / std::sqrt(norms2) : 0.0;
+  last_heading_ = heading_now;
   has_heading_ = true;
   if (params_.accel_bias_turn_walk <= 0.0 || dt_s <= 0.0) return;
   double spread_rad = turned;

@@ -10,6 +10,9 @@
 namespace cbfnav::sim {
 namespace {
 
+// How often the slow errors (the biases' and the heading's random walks) move, s.
+constexpr double kSlowErrorPeriod_s = 0.01 - 1e-9;
+
 // I + diag(scale errors) + off-diagonal misalignments, drawn once per run.
 Eigen::Matrix3d SensitivityMatrix(const InertialAxesErrors& e, SensorNoise* noise) {
   Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
@@ -84,6 +87,7 @@ void ImuSensor::Reset() {
   baro_noise_.Reset(params_.seed ^ 0xba50ba50ba50ba50ULL);
   baro_bias_m_ = 0.0;
   last_t_s_ = 0.0;
+  slow_elapsed_s_ = 0.0;
   // The run's turn-on errors first, in a fixed order, so each run is reproducible from its seed.
   accel_bias_ = noise_.Draw(params_.accel.turn_on_bias_sigma);
   gyro_bias_ = noise_.Draw(params_.gyro.turn_on_bias_sigma);
@@ -104,13 +108,18 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
   last_t_s_ = t_s;
   const PlantState& truth = plant.state();
   const double sqrt_rate = std::sqrt(params_.rate_hz);
-  const double sqrt_dt = std::sqrt(dt);
 
-  // The slow errors move by their random walks.
-  accel_bias_ += noise_.Draw(params_.accel.bias_random_walk * sqrt_dt);
-  gyro_bias_ += noise_.Draw(params_.gyro.bias_random_walk * sqrt_dt);
+  // The slow errors move by their random walks, at 100 Hz: over 10 ms they move by micro-units,
+  // and drawing them at the IMU's 1 kHz took 9 of its 18 normal draws per sample.
   const AttitudeEstimatorParams& a = params_.attitude;
-  heading_offset_ += noise_.Draw(a.heading_random_walk * sqrt_dt).x();
+  slow_elapsed_s_ += dt;
+  if (slow_elapsed_s_ >= kSlowErrorPeriod_s) {
+    const double sqrt_elapsed = std::sqrt(slow_elapsed_s_);
+    accel_bias_ += noise_.Draw(params_.accel.bias_random_walk * sqrt_elapsed);
+    gyro_bias_ += noise_.Draw(params_.gyro.bias_random_walk * sqrt_elapsed);
+    heading_offset_ += noise_.DrawScalar(a.heading_random_walk * sqrt_elapsed);
+    slow_elapsed_s_ = 0.0;
+  }
 
   core::ImuSample out;
   out.stamp_s = t_s;
@@ -149,7 +158,7 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
   // Heading: toward the magnetometer's, about N's vertical.
   const double heading_measured =
       core::HeadingOf(q_N_D_true.toRotationMatrix()) +
-      noise_.Draw(a.magnetometer_noise_rad).x();
+      noise_.DrawScalar(a.magnetometer_noise_rad);
   const double heading_error = core::WrapAngle(
       heading_measured - core::HeadingOf(q_N_D_estimate_.toRotationMatrix()));
   correction += R_D_N.col(2) * (heading_error / a.heading_time_constant_s);
@@ -159,9 +168,9 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
   out.q_N_D = q_N_D_estimate_;
   if (params_.barometer.enabled && baro_clock_.Due(t_s)) {
     const BarometerParams& b = params_.barometer;
-    baro_bias_m_ += baro_noise_.Draw(b.bias_random_walk * std::sqrt(baro_clock_.period_s())).x();
+    baro_bias_m_ += baro_noise_.DrawScalar(b.bias_random_walk * std::sqrt(baro_clock_.period_s()));
     out.baro_altitude_m =
-        -truth.p_W_D.z() - boot_altitude_m_ + baro_bias_m_ + baro_noise_.Draw(b.noise_m).x();
+        -truth.p_W_D.z() - boot_altitude_m_ + baro_bias_m_ + baro_noise_.DrawScalar(b.noise_m);
     out.baro_sigma_m = b.noise_m;
   }
   if (params_.model == ImuModel::kIdealVelocity) {

@@ -107,7 +107,7 @@ class InertialFilter {
   void AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s);
 
   InertialFilterParams params_;
-  double last_heading_rad_ = 0.0;
+  Eigen::Vector2d last_heading_ = Eigen::Vector2d::UnitX();  // the body x axis, level part
   bool has_heading_ = false;
   double turn_rate_radps_ = 0.0;  // |heading rate|, low-passed over turn_spread_time_s
   State x_;

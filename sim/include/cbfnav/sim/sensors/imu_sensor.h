@@ -126,6 +126,7 @@ class ImuSensor {
   SampleClock clock_;
   SensorNoise noise_;
   double last_t_s_ = 0.0;
+  double slow_elapsed_s_ = 0.0;  // since the slow errors last moved
   Eigen::Vector3d accel_bias_, gyro_bias_;
   Eigen::Matrix3d accel_sensitivity_, gyro_sensitivity_;
   double heading_offset_ = 0.0;

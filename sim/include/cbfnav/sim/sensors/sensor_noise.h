@@ -29,6 +29,10 @@ class SensorNoise {
     return sigma.cwiseProduct(Eigen::Vector3d(x, y, z));
   }
   Eigen::Vector3d Draw(double sigma) { return Draw(Eigen::Vector3d::Constant(sigma)); }
+  /// sigma n, one draw; none when sigma is zero.
+  double DrawScalar(double sigma) {
+    return sigma == 0.0 ? 0.0 : sigma * static_cast<double>(normal_(rng_));
+  }
 
  private:
   std::mt19937 rng_;
