@@ -34,7 +34,7 @@ InertialFilter::InertialFilter(const InertialFilterParams& params) : params_(par
 void InertialFilter::Reset() {
   x_.setZero();
   P_.setZero();
-  has_heading_ = false;
+  last_heading_.setZero();  // no previous sample: the first step turns by nothing
   turn_rate_radps_ = 0.0;
   P_.block<3, 3>(kVelocity, kVelocity).diagonal().setConstant(
       params_.initial_velocity_sigma_mps * params_.initial_velocity_sigma_mps);
@@ -84,9 +84,8 @@ void InertialFilter::AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s) {
   const Eigen::Vector2d heading_now(R_N_D(0, 0), R_N_D(1, 0));
   const double norms2 = heading_now.squaredNorm() * last_heading_.squaredNorm();
   const double cross = last_heading_.x() * heading_now.y() - last_heading_.y() * heading_now.x();
-  const double turned = has_heading_ && norms2 > 1e-12 ? std::abs(cross) / std::sqrt(norms2) : 0.0;
+  const double turned = norms2 > 1e-12 ? std::abs(cross) / std::sqrt(norms2) : 0.0;
   last_heading_ = heading_now;
-  has_heading_ = true;
   if (params_.accel_bias_turn_walk <= 0.0 || dt_s <= 0.0) return;
   double spread_rad = turned;
   if (params_.turn_spread_time_s > 0.0) {

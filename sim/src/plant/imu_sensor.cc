@@ -10,7 +10,8 @@
 namespace cbfnav::sim {
 namespace {
 
-// How often the slow errors (the biases' and the heading's random walks) move, s.
+// How often the slow errors (the biases' and the heading's random walks) move, s; a nanosecond
+// short, so that ten 1 ms steps summed in floating point reach it.
 constexpr double kSlowErrorPeriod_s = 0.01 - 1e-9;
 
 // I + diag(scale errors) + off-diagonal misalignments, drawn once per run.

@@ -107,8 +107,7 @@ class InertialFilter {
   void AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s);
 
   InertialFilterParams params_;
-  Eigen::Vector2d last_heading_ = Eigen::Vector2d::UnitX();  // the body x axis, level part
-  bool has_heading_ = false;
+  Eigen::Vector2d last_heading_ = Eigen::Vector2d::Zero();  // the body x axis, level part
   double turn_rate_radps_ = 0.0;  // |heading rate|, low-passed over turn_spread_time_s
   State x_;
   Covariance P_;
