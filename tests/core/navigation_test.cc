@@ -56,9 +56,17 @@ TEST(RelativeNavigator, AlignsTheImuFrameWithTheTargetByHeading) {
   const InertialState in_T = nav.StateIn(RobotFrame::kTarget);
   EXPECT_NEAR((in_T.v_i - Eigen::Vector3d(0.0, 1.0, 0.0)).norm(), 0.0, 1e-6);
   EXPECT_NEAR(HeadingOf(in_T.R_i_D()), 100.0 * kDeg, 1e-12);
+  // and where the drone is in T: the pose's position, 1.5 m above the target, by both readings
+  const auto target = nav.Frame(RobotFrame::kTarget);
+  ASSERT_TRUE(target.has_value());
+  EXPECT_NEAR((target->pose.p_F_D() - Eigen::Vector3d(0.5, 0.2, -1.5)).norm(), 0.0, 1e-9);
+  const auto p_T_D = nav.PositionInFrame(RobotFrame::kTarget);
+  ASSERT_TRUE(p_T_D.has_value());
+  EXPECT_EQ(*p_T_D, target->pose.p_F_D());  // the recorder's reading is Frame()'s, bit for bit
   // and the base, never seen, has no offset and the identity alignment
   EXPECT_FALSE(nav.HeadingOffset(RobotFrame::kBase).has_value());
   EXPECT_FALSE(nav.Frame(RobotFrame::kBase).has_value());
+  EXPECT_FALSE(nav.PositionInFrame(RobotFrame::kBase).has_value());
 }
 
 TEST(RelativeNavigator, AnAssumedFrameIsFlownOnButNotReportedAsSeenUntilAMarkerPose) {

@@ -202,13 +202,10 @@ std::optional<StampedFramePose> RelativeNavigator::Frame(RobotFrame frame) const
   const int f = IndexOf(frame);
   if (!tracks_[f].seen || size_ == 0) return std::nullopt;
   const Eigen::Matrix3d R_D_N = history_[newest_].q_N_D.toRotationMatrix().transpose();
-  const Eigen::Matrix3d R_D_F = R_D_N * R_F_N(f).transpose();
   StampedFramePose out;
   out.stamp_s = tracks_[f].stamp_s;
-  out.pose.valid = true;
+  out.pose = PoseNow(f, R_D_N);
   out.from_markers = tracks_[f].measured;
-  out.pose.q_D_F = Eigen::Quaterniond(R_D_F);
-  out.pose.p_D_F = -R_D_N * filter_.y_N(f);
   const Eigen::Matrix3d P_y = PositionCovarianceN(frame);
   out.pose.covariance.setZero();
   out.pose.covariance.topLeftCorner<3, 3>() = R_D_N * P_y * R_D_N.transpose();
@@ -221,6 +218,20 @@ std::optional<StampedFramePose> RelativeNavigator::Frame(RobotFrame frame) const
   eigen.computeDirect(P_y, Eigen::EigenvaluesOnly);
   out.position_sigma_m = std::sqrt(std::max(eigen.eigenvalues().maxCoeff(), 0.0));
   return out;
+}
+
+std::optional<Eigen::Vector3d> RelativeNavigator::PositionInFrame(RobotFrame frame) const {
+  const int f = IndexOf(frame);
+  if (!tracks_[f].seen || size_ == 0) return std::nullopt;
+  return PoseNow(f, history_[newest_].q_N_D.toRotationMatrix().transpose()).p_F_D();
+}
+
+FramePose RelativeNavigator::PoseNow(int f, const Eigen::Matrix3d& R_D_N) const {
+  FramePose pose;
+  pose.valid = true;
+  pose.q_D_F = Eigen::Quaterniond(Eigen::Matrix3d(R_D_N * R_F_N(f).transpose()));
+  pose.p_D_F = -R_D_N * filter_.y_N(f);
+  return pose;
 }
 
 Eigen::Matrix3d RelativeNavigator::PositionCovarianceN(RobotFrame frame) const {

@@ -23,11 +23,11 @@ TrajectoryRow OnboardRow(double t_s, const core::Autopilot& autopilot,
   TrajectoryRow row;
   row.t_s = t_s;
   row.phase = command.phase;
-  if (auto base = autopilot.navigator().Frame(core::RobotFrame::kBase)) {
-    row.p_W_D_est = base->pose.p_F_D();
+  if (auto p_W_D = autopilot.navigator().PositionInFrame(core::RobotFrame::kBase)) {
+    row.p_W_D_est = *p_W_D;
   }
-  if (auto target = autopilot.navigator().Frame(core::RobotFrame::kTarget)) {
-    row.p_T_D_est = target->pose.p_F_D();
+  if (auto p_T_D = autopilot.navigator().PositionInFrame(core::RobotFrame::kTarget)) {
+    row.p_T_D_est = *p_T_D;
   }
   row.u_nom = command.u_nom;
   row.u = command.u;

@@ -94,13 +94,15 @@ void ImuSensor::Reset() {
   gyro_bias_ = noise_.Draw(params_.gyro.turn_on_bias_sigma);
   accel_sensitivity_ = SensitivityMatrix(params_.accel, &noise_);
   gyro_sensitivity_ = SensitivityMatrix(params_.gyro, &noise_);
-  heading_offset_ = params_.attitude.heading_offset_rad;
+  SetHeadingOffset(params_.attitude.heading_offset_rad);
   gyro_bias_estimate_.setZero();
   estimator_started_ = false;
 }
 
-Eigen::Matrix3d ImuSensor::R_N_W() const {
-  return Eigen::AngleAxisd(heading_offset_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+void ImuSensor::SetHeadingOffset(double heading_offset_rad) {
+  heading_offset_ = heading_offset_rad;
+  R_N_W_ = Eigen::AngleAxisd(heading_offset_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  q_N_W_ = Eigen::Quaterniond(R_N_W_);
 }
 
 std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant& plant) {
@@ -118,7 +120,7 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
     const double sqrt_elapsed = std::sqrt(slow_elapsed_s_);
     accel_bias_ += noise_.Draw(params_.accel.bias_random_walk * sqrt_elapsed);
     gyro_bias_ += noise_.Draw(params_.gyro.bias_random_walk * sqrt_elapsed);
-    heading_offset_ += noise_.DrawScalar(a.heading_random_walk * sqrt_elapsed);
+    SetHeadingOffset(heading_offset_ + noise_.DrawScalar(a.heading_random_walk * sqrt_elapsed));
     slow_elapsed_s_ = 0.0;
   }
 
@@ -132,8 +134,7 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
                 noise_.Draw(params_.gyro.noise_density * sqrt_rate);
 
   // The flight controller's complementary filter, started at the truth (aligned at boot).
-  const Eigen::Matrix3d R_N_W = this->R_N_W();
-  const Eigen::Quaterniond q_N_D_true(Eigen::Quaterniond(R_N_W) * truth.q_W_D);
+  const Eigen::Quaterniond q_N_D_true(q_N_W_ * truth.q_W_D);
   if (!estimator_started_) {
     // Aligned at boot, at rest: the true heading, roll and pitch levelled to the accelerometer's
     // gravity, averaged (so its errors are in the estimate from the start, as after minutes of
@@ -175,7 +176,7 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
     out.baro_sigma_m = b.noise_m;
   }
   if (params_.model == ImuModel::kIdealVelocity) {
-    out.v_N = R_N_W * truth.v_W + params_.velocity_bias_mps +
+    out.v_N = R_N_W_ * truth.v_W + params_.velocity_bias_mps +
               noise_.Draw(params_.velocity_noise_mps);
     out.v_N_sigma_mps = params_.velocity_noise_mps.maxCoeff();
   }

@@ -71,6 +71,9 @@ class RelativeNavigator {
 
   /// F's pose in D now; none before F is first seen.
   std::optional<StampedFramePose> Frame(RobotFrame frame) const;
+  /// Where D is in F now, Frame(frame)->pose.p_F_D() without its covariance (for recorders at
+  /// every position step); none before F is first seen.
+  std::optional<Eigen::Vector3d> PositionInFrame(RobotFrame frame) const;
 
   /// The latest IMU state expressed in F: the filter's velocity, the flight controller's attitude
   /// (identity heading offset before F is first seen), the gyroscope's rate.
@@ -117,6 +120,7 @@ class RelativeNavigator {
   Fusion Update(int f, const FramePose& pose, double stamp_s);
   const ImuRecord& RecordAt(double stamp_s) const;
   Eigen::Matrix3d R_F_N(int f) const;
+  FramePose PoseNow(int f, const Eigen::Matrix3d& R_D_N) const;  // without its covariance
 
   static constexpr int kHistory = 512;  // IMU samples kept: 0.5 s at 1 kHz covers any latency
   static constexpr int kReinitializeAfter = 5;  // consecutive rejected poses that restart a track

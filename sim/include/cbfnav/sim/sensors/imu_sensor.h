@@ -119,9 +119,11 @@ class ImuSensor {
   const Eigen::Vector3d& gyro_bias_D() const { return gyro_bias_; }
   double heading_offset_rad() const { return heading_offset_; }
   /// R_N^W now: the flight controller's frame N against the base's W.
-  Eigen::Matrix3d R_N_W() const;
+  const Eigen::Matrix3d& R_N_W() const { return R_N_W_; }
 
  private:
+  void SetHeadingOffset(double heading_offset_rad);
+
   ImuParams params_;
   SampleClock clock_;
   SensorNoise noise_;
@@ -130,6 +132,9 @@ class ImuSensor {
   Eigen::Vector3d accel_bias_, gyro_bias_;
   Eigen::Matrix3d accel_sensitivity_, gyro_sensitivity_;
   double heading_offset_ = 0.0;
+  // R_N^W and its quaternion, recomputed only when the heading offset moves (100 Hz, not 1 kHz).
+  Eigen::Matrix3d R_N_W_ = Eigen::Matrix3d::Identity();
+  Eigen::Quaterniond q_N_W_ = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_N_D_estimate_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d gyro_bias_estimate_ = Eigen::Vector3d::Zero();
   bool estimator_started_ = false;
