@@ -84,9 +84,12 @@ void BM_ImuPropagation(benchmark::State& state) {
 }
 BENCHMARK(BM_ImuPropagation);
 
-// InertialFilter::Predict alone: the 14-state mean and covariance propagation.
+// InertialFilter::Predict alone: the 16-state mean at every step, and the covariance at every
+// step (Arg 0: covariance_period_s = 0) or every 10 ms (Arg 1, the default).
 void BM_FilterPredict(benchmark::State& state) {
-  core::InertialFilter filter;
+  core::InertialFilterParams params;
+  if (state.range(0) == 0) params.covariance_period_s = 0.0;
+  core::InertialFilter filter(params);
   filter.StartFrame(0, {0.1, 0.0, -1.5}, 0.3, Eigen::Matrix3d::Identity() * 1e-4, 1e-4);
   filter.StartFrame(1, {-1.0, 0.2, -1.4}, -1.2, Eigen::Matrix3d::Identity() * 1e-4, 1e-4);
   const auto& samples = SwayingSamples();
@@ -94,11 +97,12 @@ void BM_FilterPredict(benchmark::State& state) {
   for (auto _ : state) {
     const core::ImuSample& s = samples[k++ % samples.size()];
     filter.Predict(s.specific_force_D, s.q_N_D.toRotationMatrix(), kImuDt_s);
-    benchmark::DoNotOptimize(filter.covariance().data());
+    benchmark::DoNotOptimize(filter.state().data());
   }
   if (!filter.covariance().allFinite()) state.SkipWithError("covariance not finite");
+  state.SetLabel(state.range(0) == 0 ? "covariance every step" : "covariance every 10 ms");
 }
-BENCHMARK(BM_FilterPredict);
+BENCHMARK(BM_FilterPredict)->Arg(0)->Arg(1);
 
 // RelativeNavigator::AddPose of one frame (Arg 0: the base) or both (Arg 1), 50 ms late: the
 // history lookup, the measurement in N, the gate and the Kalman update of each frame.

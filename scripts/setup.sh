@@ -8,6 +8,7 @@ packages=(
   coinor-libipopt-dev libnlopt-cxx-dev libeigen3-dev
   libopencv-dev libopencv-contrib-dev libceres-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libboost-dev                  # header-only Boost.Random: the simulated sensors' normals
   libssl-dev                    # sha256 of a campaign's files (cbfnav montecarlo's shard.json)
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev   # the sanitizer build and libFuzzer (scripts/sanitize.sh)

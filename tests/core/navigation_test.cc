@@ -412,5 +412,47 @@ TEST(InertialFilter, ATurnAddsTheBiasVarianceOfTheTiltItPartsFromTheBody) {
   EXPECT_NEAR(long_after(0, 0), q * q, 1e-3 * q * q);
 }
 
+// P after `steps` IMU steps of a turning, rolling, accelerating drone that saw the base at the
+// start, propagated every covariance_period_s.
+InertialFilter::Covariance CovarianceAfterManoeuvre(InertialFilterParams params, double period_s,
+                                                    int steps) {
+  params.covariance_period_s = period_s;
+  InertialFilter filter(params);
+  filter.StartFrame(0, {1.0, 0.0, -1.0}, 0.2, Eigen::Matrix3d::Identity() * 0.01, 0.001);
+  for (int k = 0; k < steps; ++k) {
+    const double t = 0.001 * k;
+    const Eigen::Matrix3d R_N_D =
+        YawRotation(0.8 * t) * Eigen::AngleAxisd(0.2 * std::sin(3.0 * t), Eigen::Vector3d::UnitX())
+                                   .toRotationMatrix();
+    filter.Predict(Eigen::Vector3d(0.5 * std::cos(t), 0.3, -kGravity_mps2), R_N_D, 0.001);
+  }
+  return filter.covariance();  // mid-period: the read applies what is pending
+}
+
+TEST(InertialFilter, ItsCovariancePropagatedEveryTenStepsIsTheOnePropagatedAtEveryStep) {
+  // GIVEN no process noise, the transition accumulated over ten steps is the product of the ten
+  // (Phi keeps its form), so THEN P is the same to rounding, read 5 ms into a period too
+  InertialFilterParams quiet;
+  quiet.accel_noise_density = 1e-6;
+  quiet.accel_bias_random_walk = 0.0;
+  quiet.heading_random_walk = 0.0;
+  quiet.baro_bias_random_walk = 0.0;
+  quiet.accel_bias_turn_walk = 0.0;
+  const InertialFilter::Covariance every = CovarianceAfterManoeuvre(quiet, 0.0, 2995);
+  const InertialFilter::Covariance lagged = CovarianceAfterManoeuvre(quiet, 0.01, 2995);
+  EXPECT_LT((lagged - every).cwiseAbs().maxCoeff(), 1e-12 * every.cwiseAbs().maxCoeff());
+  // and the position's variance grew from the bias's (by hand: b's 0.05 m/s^2 over 3 s,
+  // 0.5 b t^2 = 0.225 m, on 0.1 m at the start)
+  EXPECT_GT(every(6, 6), 0.01 + 0.5 * 0.225 * 0.225);
+  // GIVEN the default noise, the noise of a period is propagated from its middle: THEN within
+  // 0.01 % (from its end, 0.2 % short)
+  const InertialFilter::Covariance noisy_every = CovarianceAfterManoeuvre({}, 0.0, 2995);
+  const InertialFilter::Covariance noisy_lagged = CovarianceAfterManoeuvre({}, 0.01, 2995);
+  for (int i = 0; i < InertialFilter::kStates; ++i) {
+    EXPECT_NEAR(noisy_lagged(i, i), noisy_every(i, i), 1e-4 * noisy_every(i, i) + 1e-15)
+        << "state " << i;
+  }
+}
+
 }  // namespace
 }  // namespace cbfnav::core

@@ -3,13 +3,14 @@
 // the property holds with the default and is not a given of the run without it.
 //  - The landing region (docs/deviations.md, "The landing region"): the landing hands over to
 //    the touchdown 8 cm above K3, where the DCBF's funnel is still 2.9 cm wide, not 2 cm above
-//    it, where it is 1.4 cm wide and a gust's drift is a violation. Seed 3, 5.0-5.8 m/s of mean
-//    wind with turbulence.
+//    it, where it is 1.4 cm wide and a gust's drift is a violation. Seed 3, 5.3-5.8 m/s of mean
+//    wind with turbulence (the two runs of the seed's 1000 where the default holds h_d >= -0.02
+//    and 2 cm violates it below -0.05, with the sensor noise of 2026-12-25).
 //  - The velocity gains scaled with the mass estimate (docs/deviations.md): light drones with
 //    heavy inertia oscillated in the rect_fov ascent and took the base's array out of the image.
-//    Seed 4, mass 0.81-0.84 and inertia 1.09-1.19 times the controller's. Since the navigator's
-//    turn noise (2026-12-25) the fixed gains' dips are shallower (-0.04 to -0.05 rad, no longer
-//    below -0.05 on three runs of the seed), but it is still these drones that dip.
+//    Seed 4, mass 0.83-0.84 and inertia 1.09-1.18 times the controller's: three of the five runs
+//    of the seed's 1000 where the gains scaled hold h_v >= -0.02 and fixed gains dip below -0.03
+//    (the deepest, -0.15 rad, and two others; the sensor noise of 2026-12-25).
 #include <string>
 
 #include <gtest/gtest.h>
@@ -30,7 +31,7 @@ CampaignConfig RobustRectFov(int seed) {
   return c;
 }
 
-constexpr int kWindyLandings[] = {17, 302, 308};  // seed 3
+constexpr int kWindyLandings[] = {68, 595};  // seed 3
 
 TEST(LandingRegion, TheFunnelHoldsInWindDownToTheTouchdown) {
   const CampaignConfig c = RobustRectFov(3);
@@ -51,7 +52,7 @@ TEST(LandingRegion, TwoCentimetresAboveK3TheFunnelIsNarrowerThanTheGustsMoveTheD
   }
 }
 
-constexpr int kLightDrones[] = {161, 425, 617};  // seed 4
+constexpr int kLightDrones[] = {161, 617, 625};  // seed 4
 
 TEST(MassScaledGains, ALightDroneKeepsTheBaseInViewWhileAscending) {
   const CampaignConfig c = RobustRectFov(4);

@@ -327,7 +327,9 @@ TEST(BlindCamera, TheFailsafeComesDownNearTheStartWithTheBarometerHoldingTheVert
     EXPECT_EQ(r.outcome, "failsafe_landed");
     EXPECT_LT(r.max_altitude_m, 1.5);
     ASSERT_FALSE(r.rows.empty());
-    EXPECT_LT(r.rows.back().p_W_D_true.head<2>().norm(), 6.0);  // 1.4-3.1 m measured
+    // Horizontally it dead-reckons for 22 s: 1.0-7.4 m off on seeds 1-9 and 13 (0.5 a t^2 with
+    // the accelerometer's 0.03 m/s^2 turn-on bias and the tilt's 0.05 m/s^2 added is 7-19 m)
+    EXPECT_LT(r.rows.back().p_W_D_true.head<2>().norm(), 10.0);
     EXPECT_LT(r.mission_time_s, 40.0);
     // and it descended faster than the landing's 0.1 m/s while high (failsafe_descent_speed_mps)
     double fastest_descent_mps = 0.0;

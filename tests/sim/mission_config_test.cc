@@ -200,6 +200,11 @@ TEST(MissionConfig, TheNavigatorsTurnNoiseIsReadAndChecked) {
               HasSubstr("accel_bias_turn_walk = -1"));
   EXPECT_THAT(MissionConfigError("navigation: {filter: {turn_spread_time_s: 1000}}"),
               HasSubstr("turn_spread_time_s = 1000"));
+  // and how often its covariance is propagated
+  EXPECT_EQ(filter("").covariance_period_s, 0.01);
+  EXPECT_EQ(filter("navigation: {filter: {covariance_period_s: 0}}\n").covariance_period_s, 0.0);
+  EXPECT_THAT(MissionConfigError("navigation: {filter: {covariance_period_s: 0.5}}"),
+              HasSubstr("covariance_period_s = 0.5"));
 }
 
 TEST(MissionConfig, AnUnknownFilterOrBackendIsAnErrorWhenTheMissionIsBuilt) {

@@ -90,9 +90,12 @@ TEST_P(IdealSensingFlight, EveryBackendLandsAndTheTrajectoriesAgree) {
     EXPECT_EQ(r.filter_status_counts.count("hold"), 0u);
     // Same seed, same world: in the air the trajectories differ only by the solvers' tolerances
     // (4e-7 m/s in the command at the first difference), which the closed loop carries through
-    // the flight: at most 0.22 mm on setting 2 with the IMU noise of 2026-12-25 (0.1 mm before).
-    // From touchdown on, contact and the land detector's thresholds make micrometres into
-    // different step counts, so only where the drone lands is compared there.
+    // the flight. How far depends on the realization: on setting 2 the ascent rides the VCBF's
+    // relaxed rows for a second, where the difference grew to 0.1 mm, 0.22 mm and, with Boost's
+    // normals (2026-12-25), 2.98 mm; on setting 1 it stays below 0.01 mm. A quarter of the
+    // paper's 2 cm landing tolerance is the bound. From touchdown on, contact and the land
+    // detector's thresholds make micrometres into different step counts, so only where the
+    // drone lands is compared there.
     const std::size_t n = std::min(r.rows.size(), analytic.rows.size());
     double worst_m = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -102,7 +105,7 @@ TEST_P(IdealSensingFlight, EveryBackendLandsAndTheTrajectoriesAgree) {
       }
       worst_m = std::max(worst_m, (r.rows[k].p_W_D_true - analytic.rows[k].p_W_D_true).norm());
     }
-    EXPECT_LT(worst_m, 5e-4);
+    EXPECT_LT(worst_m, 5e-3);
     EXPECT_NEAR(r.landing_error_m, analytic.landing_error_m, 0.005);
   }
 }

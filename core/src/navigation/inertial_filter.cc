@@ -10,6 +10,21 @@
 #include "cbfnav/core/navigation/relative_navigator.h"
 
 namespace cbfnav::core {
+namespace {
+
+// P = (P + P^T) / 2 pair by pair: the same numbers as the expression, without its temporary
+// and its transposed 16 x 16 pass (2.6 % of an ideal mission).
+void Symmetrize(InertialFilter::Covariance* P) {
+  for (int j = 1; j < InertialFilter::kStates; ++j) {
+    for (int i = 0; i < j; ++i) {
+      const double mean = 0.5 * ((*P)(i, j) + (*P)(j, i));
+      (*P)(i, j) = mean;
+      (*P)(j, i) = mean;
+    }
+  }
+}
+
+}  // namespace
 
 std::string InertialFilterParams::Validate() const {
   return config::ParamCheck()
@@ -19,6 +34,7 @@ std::string InertialFilterParams::Validate() const {
       .InRange("baro_bias_random_walk", baro_bias_random_walk, 0.0, 10.0)
       .InRange("accel_bias_turn_walk", accel_bias_turn_walk, 0.0, 10.0)
       .InRange("turn_spread_time_s", turn_spread_time_s, 0.0, 100.0)
+      .InRange("covariance_period_s", covariance_period_s, 0.0, 0.1)
       .InRange("initial_velocity_sigma_mps", initial_velocity_sigma_mps, 1e-6, 100.0)
       .InRange("initial_accel_bias_sigma", initial_accel_bias_sigma, 1e-6, 100.0)
       .message();
@@ -34,6 +50,7 @@ InertialFilter::InertialFilter(const InertialFilterParams& params) : params_(par
 void InertialFilter::Reset() {
   x_.setZero();
   P_.setZero();
+  pending_ = PendingPropagation{};
   last_heading_.setZero();  // no previous sample: the first step turns by nothing
   turn_rate_radps_ = 0.0;
   P_.block<3, 3>(kVelocity, kVelocity).diagonal().setConstant(
@@ -53,28 +70,58 @@ void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& 
   for (int f = 0; f < kFrames; ++f) x_.segment<3>(FrameIndex(f)) += 0.5 * dt_s * (v0 + v1);
   x_(kHeight) -= 0.5 * dt_s * (v0.z() + v1.z());
 
-  // The covariance, P' = Phi P Phi^T + Q with Phi = I + E, E sparse: d(v)/d(b) = -R_N^D dt,
-  // d(y_F)/d(v) = I dt. Rows first (A = Phi P), then columns (A Phi^T); a few hundred flops
-  // instead of two dense 14 x 14 products.
-  const Eigen::Matrix3d R_dt = R_N_D * dt_s;
-  const Eigen::Matrix<double, 3, kStates> P_v = P_.middleRows<3>(kVelocity);
-  P_.middleRows<3>(kVelocity) -= R_dt * P_.middleRows<3>(kBias);
-  for (int f = 0; f < kFrames; ++f) P_.middleRows<3>(FrameIndex(f)) += dt_s * P_v;
-  P_.row(kHeight) -= dt_s * P_v.row(2);
-  const Eigen::Matrix<double, kStates, 3> A_v = P_.middleCols<3>(kVelocity);
-  P_.middleCols<3>(kVelocity) -= P_.middleCols<3>(kBias) * R_dt.transpose();
-  for (int f = 0; f < kFrames; ++f) P_.middleCols<3>(FrameIndex(f)) += dt_s * A_v;
-  P_.col(kHeight) -= dt_s * A_v.col(2);
-
-  const double q_v = params_.accel_noise_density * params_.accel_noise_density * dt_s;
-  const double q_b = params_.accel_bias_random_walk * params_.accel_bias_random_walk * dt_s;
-  const double q_psi = params_.heading_random_walk * params_.heading_random_walk * dt_s;
-  P_.block<3, 3>(kVelocity, kVelocity).diagonal().array() += q_v;
-  P_.block<3, 3>(kBias, kBias).diagonal().array() += q_b;
-  for (int f = 0; f < kFrames; ++f) P_(FrameIndex(f) + 3, FrameIndex(f) + 3) += q_psi;
-  P_(kBaroOffset, kBaroOffset) +=
-      params_.baro_bias_random_walk * params_.baro_bias_random_walk * dt_s;
+  // The covariance's transition and noise accumulate (eq. in PendingPropagation), and are
+  // applied every covariance_period_s: a 16 x 16 propagation per IMU step was the navigator's
+  // largest cost at 1 kHz.
+  PendingPropagation& q = pending_;
+  q.C += dt_s * q.A;
+  q.A += R_N_D * dt_s;
+  q.T += dt_s;
+  ++q.steps;
+  q.q_velocity += params_.accel_noise_density * params_.accel_noise_density * dt_s;
+  q.Q_bias.diagonal().array() +=
+      params_.accel_bias_random_walk * params_.accel_bias_random_walk * dt_s;
+  q.q_heading += params_.heading_random_walk * params_.heading_random_walk * dt_s;
+  q.q_baro += params_.baro_bias_random_walk * params_.baro_bias_random_walk * dt_s;
   AddTurnNoise(R_N_D, dt_s);
+  if (q.T >= params_.covariance_period_s) PropagateCovariance();
+}
+
+void InertialFilter::PropagateCovariance() const {
+  PendingPropagation& q = pending_;
+  if (q.steps == 0) return;
+  // P' = Phi (P + Q/2) Phi^T + Q/2: the steps' noise, spread over the period, propagated as if
+  // it came at its middle (at its end, the velocity's variance from the turns' bias noise came
+  // out short by period / (2 t), 0.2 % after 3 s). Phi = I + E with E sparse: rows first
+  // (Phi P), then columns ((Phi P) Phi^T); a few hundred flops instead of two dense products.
+  AddProcessNoise(0.5);
+  // lazyProduct: a 3 x 3 by 3 x 16 product is below GEMM's size, and Eigen's heuristic sends it
+  // there (3 + 16 + 3 > 20), at ten times the cost.
+  const Eigen::Matrix<double, 3, kStates> P_v = P_.middleRows<3>(kVelocity);
+  const Eigen::Matrix<double, 3, kStates> P_b = P_.middleRows<3>(kBias);
+  P_.middleRows<3>(kVelocity) -= q.A.lazyProduct(P_b);
+  const Eigen::Matrix<double, 3, kStates> dy = q.T * P_v - q.C.lazyProduct(P_b);
+  for (int f = 0; f < kFrames; ++f) P_.middleRows<3>(FrameIndex(f)) += dy;
+  P_.row(kHeight) += -q.T * P_v.row(2) + q.C.row(2).lazyProduct(P_b);
+  const Eigen::Matrix<double, kStates, 3> A_v = P_.middleCols<3>(kVelocity);
+  const Eigen::Matrix<double, kStates, 3> A_b = P_.middleCols<3>(kBias);
+  P_.middleCols<3>(kVelocity) -= A_b.lazyProduct(q.A.transpose());
+  const Eigen::Matrix<double, kStates, 3> dy_t = q.T * A_v - A_b.lazyProduct(q.C.transpose());
+  for (int f = 0; f < kFrames; ++f) P_.middleCols<3>(FrameIndex(f)) += dy_t;
+  P_.col(kHeight) += -q.T * A_v.col(2) + A_b.lazyProduct(q.C.row(2).transpose());
+
+  AddProcessNoise(0.5);
+  q = PendingPropagation{};
+}
+
+void InertialFilter::AddProcessNoise(double share) const {
+  const PendingPropagation& q = pending_;
+  P_.block<3, 3>(kVelocity, kVelocity).diagonal().array() += share * q.q_velocity;
+  P_.block<3, 3>(kBias, kBias) += share * q.Q_bias;
+  for (int f = 0; f < kFrames; ++f) {
+    P_(FrameIndex(f) + 3, FrameIndex(f) + 3) += share * q.q_heading;
+  }
+  P_(kBaroOffset, kBaroOffset) += share * q.q_baro;
 }
 
 void InertialFilter::AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s) {
@@ -97,32 +144,35 @@ void InertialFilter::AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s) {
   // acceleration error is horizontal.
   const Eigen::Vector3d down_D = R_N_D.row(2).transpose();
   const Eigen::Matrix3d level_D = Eigen::Matrix3d::Identity() - down_D * down_D.transpose();
-  P_.block<3, 3>(kBias, kBias) +=
+  pending_.Q_bias +=
       (params_.accel_bias_turn_walk * params_.accel_bias_turn_walk * spread_rad) * level_D;
 }
 
 void InertialFilter::UpdateBarometer(double altitude_m, double sigma_m) {
+  PropagateCovariance();
   // H picks h + b_h.
   const Eigen::Matrix<double, kStates, 1> PHt = P_.col(kHeight) + P_.col(kBaroOffset);
   const double S = PHt(kHeight) + PHt(kBaroOffset) + sigma_m * sigma_m;
   const Eigen::Matrix<double, kStates, 1> K = PHt / S;
   x_ += K * (altitude_m - x_(kHeight) - x_(kBaroOffset));
   P_ -= K * PHt.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  Symmetrize(&P_);
 }
 
 void InertialFilter::UpdateVelocity(const Eigen::Vector3d& v_N, double sigma_mps) {
+  PropagateCovariance();
   const Eigen::Matrix3d S = P_.block<3, 3>(kVelocity, kVelocity) +
                             Eigen::Matrix3d::Identity() * (sigma_mps * sigma_mps);
   const Eigen::Matrix<double, kStates, 3> K =
       P_.middleCols<3>(kVelocity) * S.llt().solve(Eigen::Matrix3d::Identity());
   x_ += K * (v_N - x_.segment<3>(kVelocity));
   P_ -= K * P_.middleRows<3>(kVelocity);
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  Symmetrize(&P_);
 }
 
 void InertialFilter::StartFrame(int f, const Eigen::Vector3d& y_N, double psi_rad,
                                 const Eigen::Matrix3d& R_y, double var_psi) {
+  PropagateCovariance();
   const int i = FrameIndex(f);
   x_.segment<3>(i) = y_N;
   x_(i + 3) = WrapAngle(psi_rad);
@@ -156,12 +206,14 @@ Innovation InnovationOf(const InertialFilter::State& x, const InertialFilter::Co
 
 double InertialFilter::InnovationNis(int f, const Eigen::Vector3d& y_N, double psi_rad,
                                      const Eigen::Matrix3d& R_y, double var_psi) const {
-  const Innovation in = InnovationOf(x_, P_, FrameIndex(f), y_N, psi_rad, R_y, var_psi);
+  const Innovation in =
+      InnovationOf(x_, covariance(), FrameIndex(f), y_N, psi_rad, R_y, var_psi);
   return in.r.dot(in.S.llt().solve(in.r));
 }
 
 void InertialFilter::UpdateFrame(int f, const Eigen::Vector3d& y_N, double psi_rad,
                                  const Eigen::Matrix3d& R_y, double var_psi) {
+  PropagateCovariance();
   const int i = FrameIndex(f);
   const Innovation in = InnovationOf(x_, P_, i, y_N, psi_rad, R_y, var_psi);
   const Eigen::Matrix<double, kStates, 4> K =
@@ -169,7 +221,7 @@ void InertialFilter::UpdateFrame(int f, const Eigen::Vector3d& y_N, double psi_r
   x_ += K * in.r;
   x_(i + 3) = WrapAngle(x_(i + 3));
   P_ -= K * in.S * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  Symmetrize(&P_);
 }
 
 }  // namespace cbfnav::core

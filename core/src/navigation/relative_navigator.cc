@@ -247,11 +247,18 @@ Eigen::Matrix3d RelativeNavigator::PositionCovarianceN(RobotFrame frame) const {
 }
 
 InertialState RelativeNavigator::StateIn(RobotFrame frame) const {
-  const Eigen::Matrix3d R_F_N = this->R_F_N(IndexOf(frame));
+  // At the attitude loop's 1 kHz: the heading's rotation as a quaternion (one sincos), and the
+  // attitude by a quaternion product, not through a matrix and back.
+  const int f = IndexOf(frame);
+  Eigen::Quaterniond q_F_N = Eigen::Quaterniond::Identity();
+  if (tracks_[f].seen) {
+    const double half = 0.5 * filter_.heading_rad(f);
+    q_F_N = Eigen::Quaterniond(std::cos(half), 0.0, 0.0, std::sin(half));
+  }
   InertialState s;
   s.stamp_s = latest_imu_.stamp_s;
-  s.v_i = R_F_N * filter_.v_N();
-  s.q_i_D = Eigen::Quaterniond(R_F_N * latest_imu_.q_N_D.toRotationMatrix()).normalized();
+  s.v_i = q_F_N * filter_.v_N();
+  s.q_i_D = (q_F_N * latest_imu_.q_N_D).normalized();
   s.omega_D = latest_imu_.omega_D;
   return s;
 }

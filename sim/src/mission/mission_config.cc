@@ -153,6 +153,7 @@ void ReadNavigation(config::YamlFields f, core::RelativeNavigatorParams* p) {
   filter.Number("accel_bias_random_walk_mps2_per_sqrt_s", &k.accel_bias_random_walk);
   filter.Number("accel_bias_turn_walk_mps2_per_sqrt_rad", &k.accel_bias_turn_walk);
   filter.Number("turn_spread_time_s", &k.turn_spread_time_s);
+  filter.Number("covariance_period_s", &k.covariance_period_s);
   double heading_rw_deg = k.heading_random_walk / kRadPerDeg;
   filter.Number("heading_random_walk_deg_per_sqrt_s", &heading_rw_deg);
   k.heading_random_walk = heading_rw_deg * kRadPerDeg;

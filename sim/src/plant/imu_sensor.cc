@@ -157,12 +157,15 @@ std::optional<core::ImuSample> ImuSensor::Poll(double t_s, const QuadrotorPlant&
     const Eigen::Vector3d down_estimated_D = R_D_N.col(2);
     correction += down_measured_D.cross(down_estimated_D) / a.tilt_time_constant_s;
   }
-  // Heading: toward the magnetometer's, about N's vertical.
-  const double heading_measured =
-      core::HeadingOf(q_N_D_true.toRotationMatrix()) +
-      noise_.DrawScalar(a.magnetometer_noise_rad);
-  const double heading_error = core::WrapAngle(
-      heading_measured - core::HeadingOf(q_N_D_estimate_.toRotationMatrix()));
+  // Heading: toward the magnetometer's, about N's vertical. The true heading less the estimate's
+  // is the angle from the estimate's level body x axis to the truth's (one atan2, not two).
+  const Eigen::Vector3d x_true_N = q_N_D_true * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d x_estimate_N = q_N_D_estimate_ * Eigen::Vector3d::UnitX();
+  const double true_less_estimate =
+      std::atan2(x_estimate_N.x() * x_true_N.y() - x_estimate_N.y() * x_true_N.x(),
+                 x_estimate_N.x() * x_true_N.x() + x_estimate_N.y() * x_true_N.y());
+  const double heading_error =
+      core::WrapAngle(true_less_estimate + noise_.DrawScalar(a.magnetometer_noise_rad));
   correction += R_D_N.col(2) * (heading_error / a.heading_time_constant_s);
   gyro_bias_estimate_ -= correction * (dt / a.gyro_bias_time_constant_s);
   const Eigen::Vector3d rate_D = out.omega_D - gyro_bias_estimate_ + correction;

@@ -163,7 +163,13 @@ void QuadrotorPlant::Step(const Eigen::Vector4d& rotor_speed_cmd_radps,
   // (z-down: g = +9.81 z), in the body axes of mid-step.
   const Eigen::Vector3d specific_force_W =
       (state_.v_W - v_before) / h + core::GravityVector();
-  specific_force_D_ = q_before.slerp(0.5, state_.q_W_D).conjugate() * specific_force_W;
+  // Halfway between two unit quaternions (same hemisphere: a 1 ms step turns by milliradians),
+  // the slerp is their normalized sum, without its acos and sines.
+  const Eigen::Quaterniond q_mid(
+      (q_before.coeffs() + state_.q_W_D.coeffs() *
+                               (q_before.coeffs().dot(state_.q_W_D.coeffs()) < 0.0 ? -1.0 : 1.0))
+          .normalized());
+  specific_force_D_ = q_mid.conjugate() * specific_force_W;
   state_.omega_D = x.segment<3>(kW);
   state_.rotor_speed_radps = x.segment<4>(kRotor).cwiseMax(0.0);
   t_s_ += h;

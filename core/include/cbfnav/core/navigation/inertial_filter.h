@@ -28,6 +28,11 @@ struct InertialFilterParams {
   /// Over how long after a turn that variance is added, s: the flight controller's levelling
   /// moves the tilt for about its time constant after the turn ends (0: at once).
   double turn_spread_time_s = 5.0;
+  /// How often the covariance is propagated, s: the mean moves at every IMU step, the
+  /// covariance's transition is accumulated (exactly: Phi keeps its form over many steps) and
+  /// applied every period, or before any update or read (0: at every step). The process noise of
+  /// a period is propagated as if it came at the period's middle (second order in the period).
+  double covariance_period_s = 0.01;
   double initial_velocity_sigma_mps = 0.1;   ///< at the first IMU sample
   double initial_accel_bias_sigma = 0.05;    ///< m/s^2, per axis
 
@@ -88,14 +93,20 @@ class InertialFilter {
   Eigen::Vector3d y_N(int f) const { return x_.segment<3>(FrameIndex(f)); }
   double heading_rad(int f) const { return x_(FrameIndex(f) + 3); }
   Eigen::Matrix3d velocity_covariance() const {
-    return P_.block<3, 3>(kVelocity, kVelocity);
+    return covariance().block<3, 3>(kVelocity, kVelocity);
   }
   Eigen::Matrix3d position_covariance(int f) const {
-    return P_.block<3, 3>(FrameIndex(f), FrameIndex(f));
+    return covariance().block<3, 3>(FrameIndex(f), FrameIndex(f));
   }
-  double heading_variance(int f) const { return P_(FrameIndex(f) + 3, FrameIndex(f) + 3); }
+  double heading_variance(int f) const {
+    return covariance()(FrameIndex(f) + 3, FrameIndex(f) + 3);
+  }
   const State& state() const { return x_; }
-  const Covariance& covariance() const { return P_; }
+  /// P now: any propagation still pending is applied first.
+  const Covariance& covariance() const {
+    PropagateCovariance();
+    return P_;
+  }
   const InertialFilterParams& params() const { return params_; }
 
  private:
@@ -105,12 +116,30 @@ class InertialFilter {
   static constexpr int kBaroOffset = 15;
   static constexpr int FrameIndex(int f) { return 6 + 4 * f; }
   void AddTurnNoise(const Eigen::Matrix3d& R_N_D, double dt_s);
+  void PropagateCovariance() const;
+  void AddProcessNoise(double share) const;  // share of the pending noise, into P
+
+  // The covariance's transition since it was last propagated, Phi = I + E over the steps k:
+  // d(v)/d(b) = -A with A = sum R_k dt, d(y_F)/d(v) = T I with T = sum dt, d(y_F)/d(b) = -C
+  // with C = sum dt A_(k-1) (A before step k), d(h)/d(v) = -T e_z^T, d(h)/d(b) = e_z^T C; and
+  // the process noise of those steps.
+  struct PendingPropagation {
+    int steps = 0;
+    double T = 0.0;
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    double q_velocity = 0.0, q_heading = 0.0, q_baro = 0.0;
+    Eigen::Matrix3d Q_bias = Eigen::Matrix3d::Zero();
+  };
 
   InertialFilterParams params_;
   Eigen::Vector2d last_heading_ = Eigen::Vector2d::Zero();  // the body x axis, level part
   double turn_rate_radps_ = 0.0;  // |heading rate|, low-passed over turn_spread_time_s
   State x_;
-  Covariance P_;
+  // Mutable: a const read of P applies the pending propagation first, which changes no
+  // observable state (the filter is used from one thread, as the navigator is).
+  mutable Covariance P_;
+  mutable PendingPropagation pending_;
 };
 
 }  // namespace cbfnav::core
