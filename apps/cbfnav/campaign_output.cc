@@ -123,6 +123,7 @@ void PrintSummary(const sim::CampaignSummary& s, const std::string& out_dir) {
   std::printf("time without a fresh pose: p50 %.2f p90 %.2f p99 %.2f max %.2f s (run %d)\n",
               s.pose_lost_s.p50, s.pose_lost_s.p90, s.pose_lost_s.p99, s.pose_lost_s.worst,
               s.pose_lost_s.worst_run);
+  PrintTails("time without a fresh pose per phase, s", s.pose_lost_by_phase_s, "lost it");
   std::printf("wrote %s/runs.csv, %s/summary.json, %s/shard.json\n", out_dir.c_str(),
               out_dir.c_str(), out_dir.c_str());
 }
@@ -157,6 +158,11 @@ nlohmann::json CampaignSummaryJson(const sim::CampaignSummary& s, const std::str
       {"position_m", TailJson(s.nav_position_error_m, "runs_above_0")},
       {"velocity_mps", TailJson(s.nav_velocity_error_mps, "runs_above_0")}};
   j["pose_lost_s"] = TailJson(s.pose_lost_s, "runs_without_a_pose");
+  nlohmann::json lost = nlohmann::json::object();
+  for (const auto& [phase, t] : s.pose_lost_by_phase_s) {
+    lost[phase] = TailJson(t, "runs_without_a_pose");
+  }
+  j["pose_lost_by_phase_s"] = lost;
   nlohmann::json times = nlohmann::json::object();
   for (const auto& [phase, t] : s.mean_phase_time_s) times[phase] = t;
   j["mean_phase_time_s"] = times;

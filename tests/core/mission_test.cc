@@ -321,6 +321,35 @@ TEST(SwitchAxis, AtTheCeilingTheBodysAxisDecides) {
   }
 }
 
+TEST(SwitchAxis, FromTheVerticalTheImageTestJudgesTheLevelCamera) {
+  // The image test at 6 degrees, the cone opened to 40 so that the image decides.
+  const auto mission_from = [](SwitchAxis axis) {
+    MissionParams params = WithSwitchAxis(axis);
+    params.switch_image_margin_rad = 6.0 * kDeg;
+    params.switch_max_off_axis_rad = 40.0 * kDeg;
+    auto mission = std::make_unique<Mission>(params, MakeSafetyFilter("cbf_qp"));
+    mission->Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));  // take-off -> ascending
+    return mission;
+  };
+  // GIVEN the drone at 0.6 m along x, 1.2 m above the base, braking toward the target pitched
+  // 10 degrees nose up: level, the camera would see the marker's far edge 30.4 degrees off its
+  // axis along the image's height (edge at 32: less than 6 inside); pitched, the camera looks
+  // forward and sees it at about 20.4
+  const std::unique_ptr<Mission> vertical = mission_from(SwitchAxis::kVertical);
+  const std::unique_ptr<Mission> body = mission_from(SwitchAxis::kBody);
+  EXPECT_EQ(StepFrames(body.get(), PitchedAt(1.0, {0.6, 0.0, -1.2}, 10.0 * kDeg), 1.0),
+            MissionPhase::kApproaching);  // THEN the tilted camera's image takes it
+  EXPECT_EQ(StepFrames(vertical.get(), PitchedAt(1.0, {0.6, 0.0, -1.2}, 10.0 * kDeg), 1.0),
+            MissionPhase::kAscending);    // and the level camera's does not
+  // WHEN at 0.8 m it accelerates toward the target, pitched 10 degrees nose down: level, the far
+  // edge is 21.5 degrees off the axis; pitched, 31.5
+  const std::unique_ptr<Mission> body_later = mission_from(SwitchAxis::kBody);
+  EXPECT_EQ(StepFrames(body_later.get(), PitchedAt(2.0, {0.8, 0.0, -1.2}, -10.0 * kDeg), 2.0),
+            MissionPhase::kAscending);  // THEN the tilted camera's image holds the switch
+  EXPECT_EQ(StepFrames(vertical.get(), PitchedAt(2.0, {0.8, 0.0, -1.2}, -10.0 * kDeg), 2.0),
+            MissionPhase::kApproaching);  // and the level camera's takes it
+}
+
 // A plug-in that finds the problem infeasible whenever it is given rows beside the barrier's,
 // and passes the nominal command (clipped to the box) otherwise; it records each call's extra
 // rows.
@@ -343,36 +372,94 @@ class InfeasibleWithExtraRows final : public SafetyFilter {
   }
 };
 
-TEST(TiltPredictedRows, WhenTheyConflictTheStepIsFilteredAgainWithoutThemInsteadOfHeld) {
-  MissionParams params;
-  params.tilt_prediction.enabled = true;
-  auto filter = std::make_unique<InfeasibleWithExtraRows>();
-  InfeasibleWithExtraRows* seen = filter.get();
-  Mission mission(params, std::move(filter));
-  mission.Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));  // take-off -> ascending
-  StepFrames(&mission, PitchedAt(0.1, {0.6, 0.0, -1.2}, 0.0), 0.1);  // -> approaching
-  ASSERT_EQ(mission.phase(), MissionPhase::kApproaching);
+// A mission with the tilt-predicted rows on, flying through InfeasibleWithExtraRows, in ascent.
+class TiltPredictedRows : public ::testing::Test {
+ protected:
+  TiltPredictedRows() {
+    params_.tilt_prediction.enabled = true;
+    auto filter = std::make_unique<InfeasibleWithExtraRows>();
+    seen_ = filter.get();
+    mission_ = std::make_unique<Mission>(params_, std::move(filter));
+    mission_->Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));  // take-off -> ascending
+  }
+
+  // The tracker hovering (19.62 N up, K_v 12, 12, 20), at p_W_D, seen at t.
+  static MissionObservation Hovering(double t, const Eigen::Vector3d& p_W_D) {
+    MissionObservation obs = PitchedAt(t, p_W_D, 0.0);
+    obs.tracker_force_Dbar_N = Eigen::Vector3d(0.0, 0.0, -19.62);
+    obs.tracker_gain_Ns_per_m = Eigen::Vector3d(12.0, 12.0, 20.0);
+    return obs;
+  }
+
+  MissionParams params_;
+  InfeasibleWithExtraRows* seen_ = nullptr;
+  std::unique_ptr<Mission> mission_;
+};
+
+TEST_F(TiltPredictedRows, WhenTheyConflictTheStepIsFilteredAgainWithoutThemInsteadOfHeld) {
+  StepFrames(mission_.get(), PitchedAt(0.1, {0.6, 0.0, -1.2}, 0.0), 0.1);  // -> approaching
+  ASSERT_EQ(mission_->phase(), MissionPhase::kApproaching);
   // GIVEN the target in view while approaching, but no force from the tracker yet: no
   // prediction, so no predicted rows and one filter call
-  MissionObservation obs = PitchedAt(1.0, {0.6, 0.0, -1.2}, 0.0);
-  seen->extra_rows_seen.clear();
-  const MissionCommand before = mission.Step(obs);
-  EXPECT_EQ(seen->extra_rows_seen, std::vector<int>({0}));
+  seen_->extra_rows_seen.clear();
+  const MissionCommand before = mission_->Step(PitchedAt(1.0, {0.6, 0.0, -1.2}, 0.0));
+  EXPECT_EQ(seen_->extra_rows_seen, std::vector<int>({0}));
   EXPECT_FALSE(before.predicted_rows_dropped);
-  // WHEN the tracker hovers (19.62 N up, K_v 12, 12, 20): four predicted rows, one per image
-  // edge, which the plug-in finds infeasible
-  obs.t_s = obs.base->stamp_s = obs.target->stamp_s = 1.02;
-  obs.tracker_force_Dbar_N = Eigen::Vector3d(0.0, 0.0, -19.62);
-  obs.tracker_gain_Ns_per_m = Eigen::Vector3d(12.0, 12.0, 20.0);
-  seen->extra_rows_seen.clear();
-  const MissionCommand c = mission.Step(obs);
+  // WHEN the tracker hovers: four predicted rows, one per image edge, which the plug-in finds
+  // infeasible
+  seen_->extra_rows_seen.clear();
+  const MissionCommand c = mission_->Step(Hovering(1.02, {0.6, 0.0, -1.2}));
   // THEN the step is filtered again without them, and flies that answer, not the hold
-  EXPECT_EQ(seen->extra_rows_seen, std::vector<int>({4, 0}));
+  EXPECT_EQ(seen_->extra_rows_seen, std::vector<int>({4, 0}));
   EXPECT_TRUE(c.predicted_rows_dropped);
   EXPECT_EQ(c.filter.status, FilterStatus::kUnfiltered);
   EXPECT_EQ(c.u, c.u_nom.cwiseMax(Eigen::Vector3d::Constant(-0.1))
                      .cwiseMin(Eigen::Vector3d::Constant(0.1)));
   EXPECT_GT(c.u.norm(), 0.0);
+}
+
+TEST_F(TiltPredictedRows, AreNotAskedAfterAStalledAscentTookTheTargetAtTheEdge) {
+  // GIVEN the ascent stalled at the ceiling with the target 28 degrees off the axis (outside the
+  // switch's 25): the stall takes it, at the image's edge
+  const Eigen::Vector3d at_edge(-0.2, 0.0, -params_.max_altitude_m);
+  for (double t = 1.0; t < 1.0 + params_.ascent_stall_time_s + 0.1; t += 1.0 / 30.0) {
+    mission_->Step(PitchedAt(t, at_edge, 0.0));
+  }
+  ASSERT_EQ(mission_->phase(), MissionPhase::kApproaching);
+  ASSERT_EQ(mission_->site(), LandingSite::kTarget);
+  // WHEN the tracker hovers and the target is in view (what gives four rows after a switch by
+  // the guard's tests, above)
+  seen_->extra_rows_seen.clear();
+  const MissionCommand c = mission_->Step(Hovering(7.0, at_edge));
+  // THEN no predicted row holds the marker at the edge: the filter is asked without them
+  EXPECT_EQ(seen_->extra_rows_seen, std::vector<int>({0}));
+  EXPECT_FALSE(c.predicted_rows_dropped);
+}
+
+TEST(TiltPredictedRow, ThatCannotHoldInTheBoxIsDroppedRatherThanFlownAtItsSupremum) {
+  // The same flight with and without the predicted rows.
+  const auto fly = [](bool predicted_rows) {
+    MissionParams params;
+    params.tilt_prediction.enabled = predicted_rows;
+    Mission mission(params, MakeSafetyFilter("cbf_qp"));
+    mission.Step(PitchedAt(0.0, {0.0, 0.0, -1.2}, 0.0));               // take-off -> ascending
+    StepFrames(&mission, PitchedAt(0.1, {0.6, 0.0, -1.2}, 0.0), 0.1);  // -> approaching
+    EXPECT_EQ(mission.phase(), MissionPhase::kApproaching);
+    // GIVEN the target still seen, but 1.6 m ahead of the drone at 1.13 m below: about 55
+    // degrees off the camera's axis along the image's height (its edge at 32), so no command in
+    // the 0.1 m/s box tilts the hovering drone enough to bring the marker's corners in
+    MissionObservation obs = PitchedAt(1.0, {-0.5, 0.0, -1.2}, 0.0);
+    obs.tracker_force_Dbar_N = Eigen::Vector3d(0.0, 0.0, -19.62);
+    obs.tracker_gain_Ns_per_m = Eigen::Vector3d(12.0, 12.0, 20.0);
+    return mission.Step(obs);
+  };
+  const MissionCommand with = fly(true);
+  const MissionCommand without = fly(false);
+  // THEN the predicted rows are dropped, and the step flies what the filter gives without them,
+  // not the box's corner that would tilt the camera hardest toward the marker
+  EXPECT_TRUE(with.predicted_rows_dropped);
+  EXPECT_FALSE(without.predicted_rows_dropped);
+  EXPECT_EQ(with.u, without.u) << with.u.transpose() << " against " << without.u.transpose();
 }
 
 TEST(TakeOffOutsideTheVcbfsSafeSet, FliesTheCentringClimbWithoutAskingTheFilter) {

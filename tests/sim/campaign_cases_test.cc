@@ -11,6 +11,14 @@
 //    Seed 4, mass 0.83-0.84 and inertia 1.09-1.18 times the controller's: three of the five runs
 //    of the seed's 1000 where the gains scaled hold h_v >= -0.02 and fixed gains dip below -0.03
 //    (the deepest, -0.15 rad, and two others; the sensor noise of 2026-12-25).
+//  - The approach guard (docs/rect_fov.md, "The level image test"): the switch judged on the
+//    level camera's image, 17 degrees inside its edges, with the tilt-predicted rows. Seed 3:
+//    two of the 118 runs of the seed's 1000 that lose the pose while approaching without it and
+//    neither lose it nor see a target corner leave the image with it (the two with the target
+//    out longest among those that lose the pose 0.07 s); and the far family's seed 2 run 312,
+//    whose approach, switched 1 m from the target at 2.35 m, hunted between the box's corners
+//    for 146 s until the timeout while the relaxed predicted rows were flown.
+#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -72,6 +80,46 @@ TEST(MassScaledGains, WithFixedGainsTheLightDronesLoseTheLock) {
   for (const int run : kLightDrones) {
     EXPECT_LT(FlyRun(c.base, c.spec, run).min_h.at("h_v_ascending"), -0.03) << "run " << run;
   }
+}
+
+void GuardTheApproach(core::MissionParams* mission) {
+  mission->switch_off_axis_from = core::SwitchAxis::kVertical;
+  mission->switch_image_margin_rad = 17.0 * std::numbers::pi / 180.0;
+  mission->tilt_prediction.enabled = true;
+}
+
+constexpr int kApproachesThatLoseTheTarget[] = {340, 760};  // seed 3
+
+TEST(ApproachGuard, TheTargetStaysInTheImageAndThePoseFreshWhileApproaching) {
+  CampaignConfig c = RobustRectFov(3);
+  GuardTheApproach(&c.base.autopilot.mission);
+  for (const int run : kApproachesThatLoseTheTarget) {
+    const RunOutcome r = FlyRun(c.base, c.spec, run);
+    EXPECT_TRUE(r.success) << "run " << run << ": " << r.cause;
+    EXPECT_EQ(r.pose_lost_by_phase_s.at("approaching"), 0.0) << "run " << run;
+    EXPECT_EQ(r.markers_out_s.at("target_approaching"), 0.0) << "run " << run;
+  }
+}
+
+TEST(ApproachGuard, WithoutItTheApproachsFirstAccelerationTakesTheTargetOut) {
+  const CampaignConfig c = RobustRectFov(3);
+  for (const int run : kApproachesThatLoseTheTarget) {
+    const RunOutcome r = FlyRun(c.base, c.spec, run);
+    EXPECT_GT(r.pose_lost_by_phase_s.at("approaching"), 0.0) << "run " << run;
+    EXPECT_GT(r.markers_out_s.at("target_approaching"), 0.25) << "run " << run;
+  }
+}
+
+TEST(ApproachGuard, AHighApproachFliesToItsTargetRatherThanHuntingTheImagesEdge) {
+  CampaignConfig c = LoadCampaignConfig(kConfigs + "campaign_far.yaml");
+  c.spec.seed = 2;
+  core::MissionParams& mission = c.base.autopilot.mission;
+  mission.robust_margin.enabled = true;
+  mission.ascending_barrier = "rect_fov";
+  GuardTheApproach(&mission);
+  const RunOutcome r = FlyRun(c.base, c.spec, 312);
+  EXPECT_TRUE(r.success) << r.cause;
+  EXPECT_LT(r.phase_time_s.at("approaching"), 40.0);
 }
 
 }  // namespace

@@ -147,6 +147,19 @@ TEST(JudgeRunTest, RecordsTheMarkersTimeOutOfTheImageAndTheAltitude) {
   EXPECT_EQ(o.max_altitude_m, 1.8);
 }
 
+TEST(JudgeRunTest, RecordsThePoseLostTimeInEveryPhaseItEntered) {
+  MissionResult r = Landed();
+  r.phase_time_s = {{"takeoff", 5.0}, {"ascending", 20.0}, {"approaching", 8.0}, {"landing", 9.0}};
+  r.pose_lost_s = {{"takeoff", 4.5}, {"landing", 0.25}};
+  const RunOutcome o = JudgeRun(0, {}, r, {}, kCap);
+  EXPECT_EQ(o.pose_lost_by_phase_s.at("takeoff"), 4.5);
+  EXPECT_EQ(o.pose_lost_by_phase_s.at("ascending"), 0.0) << "entered, and never without a pose";
+  EXPECT_EQ(o.pose_lost_by_phase_s.at("approaching"), 0.0);
+  EXPECT_EQ(o.pose_lost_by_phase_s.at("landing"), 0.25);
+  EXPECT_EQ(o.pose_lost_by_phase_s.count("touchdown"), 0u) << "not entered";
+  EXPECT_EQ(o.pose_lost_s, 4.75);
+}
+
 TEST(FlyRunTest, ARunThatThrowsKeepsItsReason) {
   // GIVEN a time limit the mission refuses (above 36000 s): the simulation throws.
   CampaignSpec spec;

@@ -135,6 +135,7 @@ TEST(RunsCsvTest, TheErrorTextRoundTripsWithCommasQuotesAndLineBreaks) {
   runs[1].target_reachable = true;
   runs[1].max_altitude_m = 1.8125;
   runs[1].markers_out_s = {{"base_takeoff", 4.25}, {"target_landing", 0.0}};
+  runs[1].pose_lost_by_phase_s = {{"takeoff", 3.5}, {"approaching", 0.0}};
   runs[2].index = 2;
   runs[2].outcome = "returned_to_base";
   runs[2].target_reachable = false;
@@ -173,6 +174,7 @@ TEST(RunsCsvTest, AFileOfBeforeIssue10StillReads) {
   EXPECT_EQ(back[0].cause, "dcbf_violation");
   EXPECT_EQ(back[0].error, "");
   EXPECT_TRUE(back[0].markers_out_s.empty());
+  EXPECT_TRUE(back[0].pose_lost_by_phase_s.empty());
   EXPECT_FALSE(back[0].target_reachable.has_value());
   EXPECT_EQ(back[0].inputs.target_distance_m, 0.0);
 }

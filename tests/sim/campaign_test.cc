@@ -598,6 +598,23 @@ TEST(StatisticsTest, TheNavigatorsErrorAtTouchdownCountsOnlyTheRunsThatTouchedDo
   EXPECT_EQ(s.pose_lost_s.past_zero, 2);
 }
 
+TEST(StatisticsTest, ThePoseLostTimeIsSummarizedPerPhaseOverTheRunsThatEnteredIt) {
+  // Three runs approached, without a pose for 0, 0 and 0.3 s; one of them also landed, blind for
+  // 1 s.
+  std::vector<RunOutcome> runs(3);
+  for (int i = 0; i < 3; ++i) runs[i].index = i;
+  runs[0].pose_lost_by_phase_s = {{"approaching", 0.0}, {"landing", 1.0}};
+  runs[1].pose_lost_by_phase_s = {{"approaching", 0.0}};
+  runs[2].pose_lost_by_phase_s = {{"approaching", 0.3}};
+  const CampaignSummary s = Summarize(runs);
+  ASSERT_EQ(s.pose_lost_by_phase_s.count("approaching"), 1u);
+  EXPECT_EQ(s.pose_lost_by_phase_s.at("approaching").runs, 3);
+  EXPECT_EQ(s.pose_lost_by_phase_s.at("approaching").past_zero, 1);
+  EXPECT_EQ(s.pose_lost_by_phase_s.at("approaching").worst_run, 2);
+  EXPECT_EQ(s.pose_lost_by_phase_s.at("landing").runs, 1);
+  EXPECT_EQ(s.pose_lost_by_phase_s.at("landing").worst, 1.0);
+}
+
 CampaignConfig Far() { return LoadCampaignConfig(kConfigs + "campaign_far.yaml"); }
 
 TEST(FarTargetTest, TheFileSamplesTargetsAllAroundAtOneAndAHalfToThreeAndAHalfMetres) {

@@ -127,6 +127,9 @@ const MissionCommand& Mission::Step(const MissionObservation& obs) {
     const PhaseTransition next = NextPhase(phase_, site_, guards);
     command_.switched = next.phase != phase_ || next.site != site_;
     if (command_.switched) {
+      if (phase_ == MissionPhase::kAscending) {
+        approach_took_target_in_view_ = guards.target_switchable;
+      }
       Enter(next, obs);
       altitude_m_ = FlownAltitude(obs);  // the new phase may fly on another frame
     }
@@ -194,9 +197,13 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
   filter.Filter(request, &command_.filter);
   // The tilt-predicted rows are a prediction, not a barrier: when they and the barrier's rows
   // cannot all hold in the box, the filter would hold, and stopping is itself a change of
-  // command that tilts the drone. So the step is filtered again without them.
-  if (predicted_rows_ > 0 && command_.filter.status == FilterStatus::kFilterFailed &&
-      command_.filter.qp_status == solvers::QpStatus::kInfeasible) {
+  // command that tilts the drone; when a row cannot hold in the box at all, the filter would
+  // fly the box's corner that best meets it, hard away from the target, and then back. So the
+  // step is filtered again without them.
+  const bool cannot_hold = command_.filter.status == FilterStatus::kRelaxed ||
+                           (command_.filter.status == FilterStatus::kFilterFailed &&
+                            command_.filter.qp_status == solvers::QpStatus::kInfeasible);
+  if (predicted_rows_ > 0 && cannot_hold) {
     request.extra_rows.truncate(request.extra_rows.size() - predicted_rows_);
     filter_->Filter(request, &command_.filter);
     command_.predicted_rows_dropped = true;
@@ -281,9 +288,11 @@ void Mission::Command(const MissionObservation& obs) {
       // Only while approaching: low in the funnel the marker is wide in the image, and rows
       // that hold its corners against every gust's tilt starve the DCBF. Only while the camera
       // sees it: rows of a marker already lost, relaxed to the box, would fly the drone away
-      // from it for as long as it stays lost (docs/rect_fov.md).
+      // from it for as long as it stays lost (docs/rect_fov.md). Only after a switch that took
+      // the target well in view: one that a stalled ascent took at the image's edge they would
+      // hold there, since any acceleration toward it tilts it out, and the approach never starts.
       if (tilt_image_ != nullptr && phase_ == MissionPhase::kApproaching &&
-          site_ == LandingSite::kTarget && site_known &&
+          approach_took_target_in_view_ && site_ == LandingSite::kTarget && site_known &&
           LossResponse(site, obs.t_s) == PoseLossResponse::kNone) {
         AddTiltPredictedRows(obs, site->pose);
       }
@@ -311,18 +320,19 @@ void Mission::Command(const MissionObservation& obs) {
 
 void Mission::EvaluateTargetImageRows(const BarrierFunction& barrier,
                                       const MissionObservation& obs,
+                                      const Eigen::Matrix3d& R_D_Dbar,
                                       const FramePose& target_in_Dbar, BarrierRows* rows) {
   // The velocity frame is T (level at the drone): the marker's origin seen from the drone, in
-  // T's axes, is -p_T^D and moves by -u (s = -1); the camera's true attitude in T is
+  // T's axes, is -p_T^D and moves by -u (s = -1); the camera's attitude in T is
   // R_D^T = R_D^Dbar R_Dbar^T.
   BarrierContext context;
-  context.R_D_B = obs.R_D_Dbar * target_in_Dbar.R_D_F();
+  context.R_D_B = R_D_Dbar * target_in_Dbar.R_D_F();
   context.omega_D = obs.omega_D;
   barrier.EvaluateRows(-target_in_Dbar.p_F_D(), context, rows);
 }
 
 void Mission::AddTargetFovRows(const MissionObservation& obs, const FramePose& target_in_Dbar) {
-  EvaluateTargetImageRows(*descending_fov_, obs, target_in_Dbar, &fov_rows_);
+  EvaluateTargetImageRows(*descending_fov_, obs, obs.R_D_Dbar, target_in_Dbar, &fov_rows_);
   // The robust form only with robust_margin.descending, as the DCBF's: the ascent's 12 degree
   // floor leaves no room for the marker in the image below about 1 m.
   const bool robust = params_.robust_margin.descending;
@@ -336,7 +346,7 @@ void Mission::AddTargetFovRows(const MissionObservation& obs, const FramePose& t
 
 void Mission::AddTiltPredictedRows(const MissionObservation& obs,
                                    const FramePose& target_in_Dbar) {
-  EvaluateTargetImageRows(*tilt_image_, obs, target_in_Dbar, &tilt_rows_);
+  EvaluateTargetImageRows(*tilt_image_, obs, obs.R_D_Dbar, target_in_Dbar, &tilt_rows_);
   // All in T's axes, the approach's velocity frame; R_D^T maps T's axes to D's, so its last row
   // is D's z axis in T.
   const Eigen::Matrix3d R_T_Dbar = target_in_Dbar.R_D_F().transpose();

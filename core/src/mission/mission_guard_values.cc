@@ -140,21 +140,26 @@ void Mission::EvaluateAscentGuards(const MissionObservation& obs, MissionGuardVa
                       obs.t_s - farthest_since_s_ >= params_.ascent_stall_time_s;
 }
 
-double Mission::SwitchOffAxisAngle(const MissionObservation& obs) const {
-  const FramePose& target = obs.target->pose;
+bool Mission::SwitchJudgedOnTheBodyAxis() const {
   // At the ceiling the ascent can climb no more to bring a level angle in: the body's axis, as
   // the paper's rule, rather than a stall and a return to the base.
-  if (params_.switch_off_axis_from == SwitchAxis::kBody || AtCeiling()) {
-    return OffAxisAngle(target.p_D_F);
-  }
+  return params_.switch_off_axis_from == SwitchAxis::kBody || AtCeiling();
+}
+
+Eigen::Vector3d Mission::SwitchAxisInDbar(const MissionObservation& obs) const {
+  const Eigen::Vector3d vertical = obs.target->pose.R_D_F().col(2);  // T's z axis (down) in Dbar
+  const Eigen::Vector3d& hover_force = obs.hover_force_Dbar_N;
+  return params_.switch_off_axis_from == SwitchAxis::kHover && hover_force.norm() > 0.0
+             ? Eigen::Vector3d(-hover_force.normalized())
+             : vertical;
+}
+
+double Mission::SwitchOffAxisAngle(const MissionObservation& obs) const {
+  const FramePose& target = obs.target->pose;
+  if (SwitchJudgedOnTheBodyAxis()) return OffAxisAngle(target.p_D_F);
   // The direction from the camera to T's origin, in Dbar's axes, against the chosen axis.
   const Eigen::Vector3d camera_to_target = target.p_D_F - params_.vcbf.p_D_C;
-  const Eigen::Vector3d vertical = target.R_D_F().col(2);  // T's z axis (down) in Dbar
-  const Eigen::Vector3d& hover_force = obs.hover_force_Dbar_N;
-  const Eigen::Vector3d axis =
-      params_.switch_off_axis_from == SwitchAxis::kHover && hover_force.norm() > 0.0
-          ? Eigen::Vector3d(-hover_force.normalized())
-          : vertical;
+  const Eigen::Vector3d axis = SwitchAxisInDbar(obs);
   return std::atan2(camera_to_target.cross(axis).norm(), camera_to_target.dot(axis));
 }
 
@@ -171,7 +176,17 @@ bool Mission::TrackerSettled(const MissionObservation& obs) {
 
 bool Mission::TargetWellInsideTheImage(const MissionObservation& obs) {
   if (switch_image_ == nullptr) return true;
-  EvaluateTargetImageRows(*switch_image_, obs, obs.target->pose, &switch_image_rows_);
+  // The image judged is the one the switch's axis names: the camera as it is (body), or turned
+  // so that the body's z axis is the chosen axis (the level or the hovering drone, its heading
+  // kept), which is where the drone's attitude goes once the approach's accelerations are over.
+  Eigen::Matrix3d R_D_Dbar = obs.R_D_Dbar;
+  if (!SwitchJudgedOnTheBodyAxis()) {
+    const Eigen::Vector3d z_D_in_Dbar = obs.R_D_Dbar.row(2).transpose();
+    const Eigen::Matrix3d turn =
+        Eigen::Quaterniond::FromTwoVectors(z_D_in_Dbar, SwitchAxisInDbar(obs)).toRotationMatrix();
+    R_D_Dbar = obs.R_D_Dbar * turn.transpose();
+  }
+  EvaluateTargetImageRows(*switch_image_, obs, R_D_Dbar, obs.target->pose, &switch_image_rows_);
   for (int i = 0; i < switch_image_rows_.size; ++i) {
     if (!(switch_image_rows_.rows[i].h >= 0.0)) return false;
   }

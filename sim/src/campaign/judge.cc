@@ -26,6 +26,8 @@ RunOutcome Record(int run_index, const SampledInputs& inputs, const MissionResul
   for (const char* phase : kTimedPhases) {
     if (const auto it = result.phase_time_s.find(phase); it != result.phase_time_s.end()) {
       r.phase_time_s[phase] = it->second;
+      const auto lost = result.pose_lost_s.find(phase);
+      r.pose_lost_by_phase_s[phase] = lost != result.pose_lost_s.end() ? lost->second : 0.0;
     }
   }
   const auto keep = [&r](const std::map<std::string, double>& out_s, const char* who,

@@ -25,7 +25,9 @@ bool RunOutcome::operator==(const RunOutcome& o) const {
          Same(nav_velocity_error_mps, o.nav_velocity_error_mps) && Same(pose_lost_s, o.pose_lost_s) &&
          SameMap(min_h, o.min_h) &&
          SameMap(phase_time_s, o.phase_time_s) && error == o.error &&
-         SameMap(markers_out_s, o.markers_out_s) && Same(max_altitude_m, o.max_altitude_m) &&
+         SameMap(markers_out_s, o.markers_out_s) &&
+         SameMap(pose_lost_by_phase_s, o.pose_lost_by_phase_s) &&
+         Same(max_altitude_m, o.max_altitude_m) &&
          target_reachable == o.target_reachable;
 }
 

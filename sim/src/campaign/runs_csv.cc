@@ -127,6 +127,9 @@ std::vector<Column> NumericColumns() {
     map_column(std::string("target_markers_out_") + p + "_s", &RunOutcome::markers_out_s,
                std::string("target_") + p);
   }
+  for (const char* p : kTimedPhases) {
+    map_column(std::string("pose_lost_") + p + "_s", &RunOutcome::pose_lost_by_phase_s, p);
+  }
   for (std::size_t k = first_issue10_column; k < c.size(); ++k) c[k].optional = true;
   return c;
 }

@@ -50,7 +50,7 @@ CampaignSummary Summarize(const std::vector<RunOutcome>& runs) {
   s.runs = static_cast<int>(runs.size());
   std::vector<double> errors;
   std::map<std::string, std::pair<double, int>> phase_sum;
-  std::map<std::string, std::vector<std::pair<int, double>>> min_h, markers_out;
+  std::map<std::string, std::vector<std::pair<int, double>>> min_h, markers_out, lost_by_phase;
   std::vector<std::pair<int, double>> altitudes, nav_position, nav_velocity, pose_lost;
   for (const RunOutcome& r : runs) {
     if (r.success) ++s.successes;
@@ -60,6 +60,7 @@ CampaignSummary Summarize(const std::vector<RunOutcome>& runs) {
     }
     for (const auto& [key, h] : r.min_h) min_h[key].emplace_back(r.index, h);
     for (const auto& [key, t] : r.markers_out_s) markers_out[key].emplace_back(r.index, t);
+    for (const auto& [key, t] : r.pose_lost_by_phase_s) lost_by_phase[key].emplace_back(r.index, t);
     if (r.outcome != "error") {
       altitudes.emplace_back(r.index, r.max_altitude_m);
       pose_lost.emplace_back(r.index, r.pose_lost_s);
@@ -87,6 +88,7 @@ CampaignSummary Summarize(const std::vector<RunOutcome>& runs) {
   s.nav_position_error_m = TailOf(nav_position, false);
   s.nav_velocity_error_mps = TailOf(nav_velocity, false);
   s.pose_lost_s = TailOf(pose_lost, false);
+  for (const auto& [key, values] : lost_by_phase) s.pose_lost_by_phase_s[key] = TailOf(values, false);
   return s;
 }
 

@@ -161,10 +161,15 @@ class Mission {
   MissionGuardValues EvaluateGuards(const MissionObservation& observation);
   void EvaluateSiteGuards(const MissionObservation& observation, MissionGuardValues* g);
   void EvaluateAscentGuards(const MissionObservation& observation, MissionGuardValues* g);
-  /// Every corner of the target's marker switch_image_margin_rad inside each image edge.
+  /// Every corner of the target's marker switch_image_margin_rad inside each image edge, in
+  /// the image of the camera turned to the switch's axis.
   bool TargetWellInsideTheImage(const MissionObservation& observation);
   /// The target's angle that the switching guard compares with switch_max_off_axis_rad.
   double SwitchOffAxisAngle(const MissionObservation& observation) const;
+  /// The switch judged on the body's axis: switch_off_axis_from is body, or at the ceiling.
+  bool SwitchJudgedOnTheBodyAxis() const;
+  /// The axis switch_off_axis_from names (vertical or hover), in Dbar's axes.
+  Eigen::Vector3d SwitchAxisInDbar(const MissionObservation& observation) const;
   // The switching guard's tracking test (switch_max_tracking_error_mps), with its time limit.
   bool TrackerSettled(const MissionObservation& observation);
   void Enter(const PhaseTransition& next, const MissionObservation& observation);
@@ -191,6 +196,7 @@ class Mission {
                             const FramePose& target_in_Dbar);
   static void EvaluateTargetImageRows(const BarrierFunction& barrier,
                                       const MissionObservation& observation,
+                                      const Eigen::Matrix3d& R_D_Dbar,
                                       const FramePose& target_in_Dbar, BarrierRows* rows);
   void CommandTouchdown(const MissionObservation& observation);
   void CommandFailsafe(const MissionObservation& observation);
@@ -210,6 +216,9 @@ class Mission {
   std::unique_ptr<BarrierFunction> descending_fov_;      // the target marker's rows, or null
   std::unique_ptr<BarrierFunction> switch_image_;        // the switching guard's, or null
   BarrierRows switch_image_rows_;
+  // The switch to approaching the target took it by the switching guard's tests, not after a
+  // stalled ascent (the tilt-predicted rows apply only then).
+  bool approach_took_target_in_view_ = false;
   FilterRows<CbfRow> extra_rows_;  // this step's rows beside the barrier's
   BarrierRows fov_rows_;           // the target marker's rows before their robust form
   std::unique_ptr<BarrierFunction> tilt_image_;  // the tilt-predicted rows' barrier, or null

@@ -71,6 +71,9 @@ struct RunOutcome {
   double nav_position_error_m = std::numeric_limits<double>::quiet_NaN();
   double nav_velocity_error_mps = std::numeric_limits<double>::quiet_NaN();
   double pose_lost_s = 0.0;        ///< MissionResult::pose_lost_s summed over the phases
+  /// MissionResult::pose_lost_s per kTimedPhases phase, 0 in every phase the run entered
+  /// without losing its pose (so a phase's share of runs with no loss can be read).
+  std::map<std::string, double> pose_lost_by_phase_s;
   std::map<std::string, double> min_h;     ///< "h_v_takeoff", "h_d_landing", ... (true state)
   std::map<std::string, double> phase_time_s;
   /// Time the markers were out of the real image, s: "base_takeoff", "base_ascending",

@@ -44,6 +44,8 @@ struct CampaignSummary {
   /// The navigator's error at touchdown (runs that touched down on a site it had seen), and the
   /// time flown without a fresh pose (every run that flew).
   Tail nav_position_error_m, nav_velocity_error_mps, pose_lost_s;
+  /// The time without a fresh pose per phase, over the runs that entered it.
+  std::map<std::string, Tail> pose_lost_by_phase_s;
   std::map<std::string, double> mean_phase_time_s;  ///< over the runs that entered the phase
   std::map<std::string, int> failure_causes;
 };
