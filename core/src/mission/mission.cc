@@ -200,7 +200,7 @@ void Mission::CommandInFrame(const std::optional<StampedFramePose>& pose, double
   // command that tilts the drone; when a row cannot hold in the box at all, the filter would
   // fly the box's corner that best meets it, hard away from the target, and then back. So the
   // step is filtered again without them.
-  const bool cannot_hold = command_.filter.status == FilterStatus::kRelaxed ||
+  const bool cannot_hold = command_.filter.relaxed() ||
                            (command_.filter.status == FilterStatus::kFilterFailed &&
                             command_.filter.qp_status == solvers::QpStatus::kInfeasible);
   if (predicted_rows_ > 0 && cannot_hold) {

@@ -77,7 +77,6 @@ void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& 
   q.C += dt_s * q.A;
   q.A += R_N_D * dt_s;
   q.T += dt_s;
-  ++q.steps;
   q.q_velocity += params_.accel_noise_density * params_.accel_noise_density * dt_s;
   q.Q_bias.diagonal().array() +=
       params_.accel_bias_random_walk * params_.accel_bias_random_walk * dt_s;
@@ -89,7 +88,7 @@ void InertialFilter::Predict(const Eigen::Vector3d& f_D, const Eigen::Matrix3d& 
 
 void InertialFilter::PropagateCovariance() const {
   PendingPropagation& q = pending_;
-  if (q.steps == 0) return;
+  if (q.T == 0.0) return;  // nothing pending
   // P' = Phi (P + Q/2) Phi^T + Q/2: the steps' noise, spread over the period, propagated as if
   // it came at its middle (at its end, the velocity's variance from the turns' bias noise came
   // out short by period / (2 t), 0.2 % after 3 s). Phi = I + E with E sparse: rows first

@@ -124,7 +124,6 @@ class InertialFilter {
   // with C = sum dt A_(k-1) (A before step k), d(h)/d(v) = -T e_z^T, d(h)/d(b) = e_z^T C; and
   // the process noise of those steps.
   struct PendingPropagation {
-    int steps = 0;
     double T = 0.0;
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
