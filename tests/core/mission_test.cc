@@ -128,6 +128,57 @@ TEST_F(MissionTest, TakeOffToAscendingAtTheTakeOffAltitude) {
   EXPECT_EQ(mission_.switches()[0].from, MissionPhase::kTakeOff);
 }
 
+TEST(AscendingHeading, TheWideImageAxisPutsTheBodysRightAlongTheAprioriDirection) {
+  MissionParams p;  // u_D = [1, 0, 0]: toward +x_W
+  // The paper's heading: the base's, and u_D flown as given whatever the body's yaw.
+  EXPECT_EQ(p.AscendingYaw(), 0.0);
+  EXPECT_EQ(p.AscendingVelocity_D(0.3), p.u_D_apriori);
+  // The wide image axis: the nose turned to -y_W puts the body's right (y_D) on +x_W, and a
+  // body at that yaw flies u_D along its y axis.
+  p.ascending_heading = AscendingHeading::kWideImageAxis;
+  EXPECT_NEAR(p.AscendingYaw(), -kPi / 2.0, 1e-15);
+  EXPECT_NEAR((p.AscendingVelocity_D(-kPi / 2.0) - Eigen::Vector3d(0.0, 1.0, 0.0)).norm(), 0.0,
+              1e-15);
+  // A body not yet turned still flies toward +x_W: along its own x axis.
+  EXPECT_NEAR((p.AscendingVelocity_D(0.0) - Eigen::Vector3d(1.0, 0.0, 0.0)).norm(), 0.0, 1e-15);
+  // u_D toward +y_W with a climb: no turn needed, and the climb is kept.
+  p.u_D_apriori = {0.0, 0.5, -0.1};
+  EXPECT_NEAR(p.AscendingYaw(), 0.0, 1e-15);
+  EXPECT_NEAR((p.AscendingVelocity_D(0.0) - Eigen::Vector3d(0.0, 0.5, -0.1)).norm(), 0.0, 1e-15);
+}
+
+MissionParams WithWideImageAxis() {
+  MissionParams p;
+  p.ascending_heading = AscendingHeading::kWideImageAxis;
+  return p;
+}
+
+class WideImageAxisTest : public MissionTest {
+ protected:
+  WideImageAxisTest() : MissionTest(WithWideImageAxis()) {}
+};
+
+TEST_F(WideImageAxisTest, TakeOffTurnsAboveHalfItsHeightAndTheAscentFliesAlongTheBodysRight) {
+  // GIVEN a drone 0.3 m over the base: below half the 1 m take-off height, where the camera's
+  // offset would swing the array out of view; THEN it keeps the base's heading
+  MissionCommand c = mission_.Step(At(0.0, {0.0, 0.0, -0.3}));
+  EXPECT_EQ(c.phase, MissionPhase::kTakeOff);
+  EXPECT_EQ(c.heading_frame, HeadingFrame::kBase);
+  EXPECT_EQ(c.yaw_des_rad, 0.0);
+  // WHEN it is 0.6 m up THEN it turns its right toward the target, and keeps turning when a
+  // gust drops it back below half the height
+  c = mission_.Step(At(0.1, {0.0, 0.0, -0.6}));
+  EXPECT_NEAR(c.yaw_des_rad, -kPi / 2.0, 1e-12);
+  c = mission_.Step(At(0.2, {0.0, 0.0, -0.45}));
+  EXPECT_NEAR(c.yaw_des_rad, -kPi / 2.0, 1e-12);
+  // WHEN it reaches the take-off height turned THEN the ascent flies +x_W: along the body's y,
+  // clipped to the box
+  c = mission_.Step(At(0.3, {0.0, 0.0, -1.0}, -kPi / 2.0));
+  EXPECT_EQ(c.phase, MissionPhase::kAscending);
+  EXPECT_NEAR(c.yaw_des_rad, -kPi / 2.0, 1e-12);
+  EXPECT_NEAR((c.u - Eigen::Vector3d(0.0, 0.1, 0.0)).norm(), 0.0, 1e-9);
+}
+
 TEST_F(MissionTest, AscendingAtTheConeEdgeSlowsAndClimbs) {
   GoTo(MissionPhase::kAscending);
   // GIVEN the camera 25 degrees off the base's vertical (the edge of the 50 degree cone): the

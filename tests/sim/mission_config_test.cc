@@ -66,6 +66,9 @@ TEST(MissionConfig, BadInputNamesTheKey) {
               HasSubstr("mission.alpha_v_per_s = fast: expected a number"));
   EXPECT_THAT(MissionConfigError("mission: {u_D_apriori_mps: [1, 0]}"),
               HasSubstr("mission.u_D_apriori_mps = [1, 0]: expected a list of 3 numbers"));
+  EXPECT_THAT(MissionConfigError("mission: {ascending_heading: sideways}"),
+              HasSubstr("mission.ascending_heading = sideways: expected one of base, "
+                        "wide_image_axis"));
   EXPECT_THAT(MissionConfigError("mision: {}"), HasSubstr("mision: unknown key"));
   EXPECT_THAT(MissionConfigError("mission: {K4: 1}"), HasSubstr("mission.K4: unknown key"));
   EXPECT_THAT(MissionConfigError("mission: {switch_held_within_s: 20}"),

@@ -30,6 +30,16 @@ void ExpectLandedFiltering(const MissionResult& result, core::MissionPhase phase
   EXPECT_GT(filtered_steps, 100) << core::ToString(phase);
 }
 
+// Setting 1 on `seed` with the mission lines `common`, then with `common` and `added`.
+std::pair<MissionResult, MissionResult> FlownWithoutAndWith(const std::string& common,
+                                                            const std::string& added,
+                                                            std::uint64_t seed) {
+  MissionScenario without = Setting1With(common);
+  MissionScenario with = Setting1With(common + added);
+  without.seed = with.seed = seed;
+  return {MissionSimulation(without).Run(), MissionSimulation(with).Run()};
+}
+
 // The bounding box of a layout's marker corners in its own frame.
 std::pair<Eigen::Vector3d, Eigen::Vector3d> CornerBox(const estimation::MarkerLayout& layout) {
   const std::vector<Eigen::Vector3d> corners =
@@ -106,13 +116,10 @@ TEST(RectFovFlight, TheLevelSwitchAndTheTiltPredictionKeepTheTargetInViewWhileAp
       "  ascending_barrier: rect_fov\n  robust_margin: {enabled: true}\n";
   int lost_before = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    MissionScenario before = Setting1With(robust_rect_fov);
-    MissionScenario after = Setting1With(robust_rect_fov +
-                                         "  switch_off_axis_from: vertical\n"
-                                         "  tilt_prediction: {enabled: true}\n");
-    before.seed = after.seed = seed;
-    const MissionResult without = MissionSimulation(before).Run();
-    const MissionResult with = MissionSimulation(after).Run();
+    const auto [without, with] = FlownWithoutAndWith(robust_rect_fov,
+                                                     "  switch_off_axis_from: vertical\n"
+                                                     "  tilt_prediction: {enabled: true}\n",
+                                                     seed);
     ExpectLandedFiltering(with, core::MissionPhase::kApproaching);
     ASSERT_TRUE(without.target_markers_out_s.contains("approaching")) << "seed " << seed;
     ASSERT_TRUE(with.target_markers_out_s.contains("approaching")) << "seed " << seed;
@@ -120,6 +127,27 @@ TEST(RectFovFlight, TheLevelSwitchAndTheTiltPredictionKeepTheTargetInViewWhileAp
     EXPECT_EQ(with.target_markers_out_s.at("approaching"), 0.0) << "seed " << seed;
   }
   EXPECT_GE(lost_before, 3);
+}
+
+TEST(RectFovFlight, AscendingAlongTheImagesWidthKeepsTheViewsAndShortensTheMission) {
+  // Along the image's 45 degree half-width instead of its 32 degree half-height, the base's
+  // array recedes and the target comes in with room to spare (docs/rect_fov.md, "Ascending
+  // along the image's width"). The rows in the smoothed frame, without the rate term: in
+  // setting 1's turbulence the measured rate makes them ask 1-2.6 m/s, 10-25 times the box.
+  // Setting 1, seeds 1-4 (ideal sensing): measured, the wide heading's missions 4.8-8.9 s shorter.
+  const std::string forward =
+      "  ascending_barrier: rect_fov\n  robust_margin: {enabled: true}\n"
+      "  ascending_barrier_params: {true_attitude: 0, body_rate: 0}\n";
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const auto [height, width] =
+        FlownWithoutAndWith(forward, "  ascending_heading: wide_image_axis\n", seed);
+    ExpectLandedFiltering(width, core::MissionPhase::kAscending);
+    ASSERT_TRUE(width.base_markers_out_s.contains("ascending")) << "seed " << seed;
+    ASSERT_TRUE(width.target_markers_out_s.contains("approaching")) << "seed " << seed;
+    EXPECT_EQ(width.base_markers_out_s.at("ascending"), 0.0) << "seed " << seed;
+    EXPECT_EQ(width.target_markers_out_s.at("approaching"), 0.0) << "seed " << seed;
+    EXPECT_LT(width.mission_time_s, height.mission_time_s - 2.0) << "seed " << seed;
+  }
 }
 
 class RectFovSetting1 : public ::testing::TestWithParam<bool> {};

@@ -68,6 +68,7 @@ void Mission::Reset() {
   contact_since_s_.reset();
   outside_funnel_since_s_.reset();
   altitude_m_ = 0.0;
+  turned_to_ascend_ = false;
   base_seen_ = false;
 }
 
@@ -229,13 +230,18 @@ void Mission::Command(const MissionObservation& obs) {
     case MissionPhase::kAscending: {
       command_.frame = VelocityFrame::kBody;
       command_.heading_frame = HeadingFrame::kBase;
+      // The turn to the ascent's heading waits for half the take-off height: lower, the camera
+      // is a decimetre over the base's array and its offset swings the array out of view.
+      if (altitude_m_ >= 0.5 * params_.takeoff_altitude_m) turned_to_ascend_ = true;
+      command_.yaw_des_rad = turned_to_ascend_ ? params_.AscendingYaw() : 0.0;
       const bool base_known = obs.base.has_value() && obs.base->pose.valid;
       const Eigen::Vector3d p_D_W = base_known ? obs.base->pose.p_D_F : Eigen::Vector3d::Zero();
       // Take-off climbs while centring over the base; ascending flies the a-priori direction.
       const Eigen::Vector3d u_nom =
           phase_ == MissionPhase::kTakeOff
               ? Eigen::Vector3d(K.x() * p_D_W.x(), K.y() * p_D_W.y(), -params_.v_max_mps.z())
-              : params_.u_D_apriori;
+              : params_.AscendingVelocity_D(base_known ? YawOfBodyIn(obs.base->pose)
+                                                       : params_.AscendingYaw());
       // Only while ascending: in take-off the base's array fills the view, the VCBF is far
       // below zero, and the margin would only make its condition infeasible for longer.
       const bool ascending = phase_ == MissionPhase::kAscending;

@@ -1,5 +1,7 @@
 #include "cbfnav/core/mission/mission_params.h"
 
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "cbfnav/config/param_check.h"
@@ -69,6 +71,20 @@ std::string ValidateNumbers(const MissionParams& p) {
 }
 
 }  // namespace
+
+double MissionParams::AscendingYaw() const {
+  if (ascending_heading == AscendingHeading::kBase) return 0.0;
+  return std::atan2(u_D_apriori.y(), u_D_apriori.x()) - std::numbers::pi / 2.0;
+}
+
+Eigen::Vector3d MissionParams::AscendingVelocity_D(double body_yaw_rad) const {
+  if (ascending_heading == AscendingHeading::kBase) return u_D_apriori;  // bit for bit
+  const double c = std::cos(body_yaw_rad);
+  const double s = std::sin(body_yaw_rad);
+  // R_D^W u: the base's axes turned by -yaw about z.
+  return {c * u_D_apriori.x() + s * u_D_apriori.y(), -s * u_D_apriori.x() + c * u_D_apriori.y(),
+          u_D_apriori.z()};
+}
 
 std::string MissionParams::Validate() const {
   if (std::string why = vcbf.Validate(); !why.empty()) return "vcbf." + why;

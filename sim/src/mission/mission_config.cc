@@ -29,6 +29,11 @@ void ReadMission(config::YamlFields f, core::MissionParams* p) {
   f.Number("blind_takeoff_ceiling_m", &p->blind_takeoff_ceiling_m);
   f.Number("ceiling_gain_per_s", &p->ceiling_gain_per_s);
   f.Vector("u_D_apriori_mps", p->u_D_apriori);
+  std::string ascending_heading = "base";
+  f.OneOf("ascending_heading", &ascending_heading, {"base", "wide_image_axis"});
+  p->ascending_heading = ascending_heading == "wide_image_axis"
+                             ? core::AscendingHeading::kWideImageAxis
+                             : core::AscendingHeading::kBase;
   f.Vector("p_D_C_m", p->vcbf.p_D_C);
   f.Degrees("theta_f_deg", &p->vcbf.theta_f_rad, 1.0, 179.0);
   f.Number("alpha_v_per_s", &p->alpha_v);

@@ -219,6 +219,7 @@ class Mission {
   // The switch to approaching the target took it by the switching guard's tests, not after a
   // stalled ascent (the tilt-predicted rows apply only then).
   bool approach_took_target_in_view_ = false;
+  bool turned_to_ascend_ = false;  // take-off is high enough to turn to the ascent's heading
   FilterRows<CbfRow> extra_rows_;  // this step's rows beside the barrier's
   BarrierRows fov_rows_;           // the target marker's rows before their robust form
   std::unique_ptr<BarrierFunction> tilt_image_;  // the tilt-predicted rows' barrier, or null

@@ -14,6 +14,17 @@ namespace cbfnav::core {
 
 /// The mission's parameters. Defaults are the paper's (the `paper` preset) where it gives them;
 /// the others are cbfnav's choices, recorded in docs/deviations.md.
+/// The heading the body holds while taking off and ascending.
+enum class AscendingHeading {
+  /// The base's heading (the paper's: D's axes are W's, u_D is a direction in both).
+  kBase,
+  /// The camera's wider image axis along the a-priori direction: the body's y axis with the
+  /// default mount (the image's width, 90 degrees against 65), so the base's array recedes and
+  /// the target comes in along the image's 45 degree half-width (docs/rect_fov.md, "Ascending
+  /// along the image's width").
+  kWideImageAxis,
+};
+
 /// The axis the switching guard measures the target's angle from.
 enum class SwitchAxis {
   /// The axis of the frame the poses are seen from (the paper's): it tilts with the drone, so a
@@ -61,7 +72,16 @@ struct MissionParams {
   config::ParameterMap descending_barrier_params;  ///< its parameters at construction
 
   // Ascending (frame W, VCBF).
-  Eigen::Vector3d u_D_apriori{1.0, 0.0, 0.0};  ///< a-priori velocity toward the target, body, m/s
+  /// A-priori velocity toward the target, m/s: in the body frame at the base's heading (the
+  /// paper's u_D; with ascending_heading kBase that is the body frame while ascending).
+  Eigen::Vector3d u_D_apriori{1.0, 0.0, 0.0};
+  AscendingHeading ascending_heading = AscendingHeading::kBase;
+  /// The body's yaw in the base's frame while taking off and ascending, rad: 0 for kBase, and
+  /// for kWideImageAxis the yaw that puts the body's y axis along u_D_apriori.
+  double AscendingYaw() const;
+  /// u_D_apriori in the axes of a body at yaw body_yaw_rad in the base's frame (kBase: as given,
+  /// the paper's body-frame u_D).
+  Eigen::Vector3d AscendingVelocity_D(double body_yaw_rad) const;
   VisualLockingCbfParams vcbf;                 ///< p_D^C and theta_f (paper: 50 deg)
   double alpha_v = 5.0;                        ///< VCBF class-K gain, 1/s (paper: 5)
   /// The robust form of the barriers' conditions (off: the paper's).
