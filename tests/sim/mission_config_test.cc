@@ -35,6 +35,21 @@ TEST(MissionConfig, TheSettingsCarryThePapersValues) {
   EXPECT_NEAR(std::sin(s2.sim.world.target_yaw_rad), 0.65, 0.005);
 }
 
+TEST(MissionConfig, ThePoseSensorSeesTheConeOrTheImagesRectangle) {
+  const auto sensor = [](const std::string& yaml) {
+    const MissionScenario s = ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml",
+                                                   kConfigsDir);
+    return s.sim.pose_sensor;
+  };
+  EXPECT_LT(sensor("").visibility_half_width_rad, 0.0);  // the cone
+  const IdealPoseSensorParams rectangle =
+      sensor("pose_sensor: {visibility_half_angle_deg: 32, visibility_half_width_deg: 45}\n");
+  EXPECT_NEAR(rectangle.visibility_half_width_rad, std::numbers::pi / 4.0, 1e-15);
+  EXPECT_THAT(MissionConfigError("pose_sensor: {visibility_half_width_deg: 95}"),
+              HasSubstr("pose_sensor.visibility_half_width_deg = 95: expected degrees in "
+                        "[-1, 89.9]"));
+}
+
 TEST(MissionConfig, TheTunedAttitudeGainsFollowTheConfiguredInertia) {
   const auto gains = [](const std::string& yaml) {
     return ParseMissionScenario("sensing: ideal\n" + yaml, "test.yaml", kConfigsDir)

@@ -104,6 +104,34 @@ TEST(IdealPoseSensor, SeesOnlyWithinItsCone) {
   EXPECT_FALSE(m->target.valid);
 }
 
+TEST(IdealPoseSensor, WithAHalfWidthSeesTheImagesRectangle) {
+  const World world;
+  IdealPoseSensorParams cone;
+  cone.latency_s = 0.0;
+  cone.visibility_half_angle_rad = 32.0 * std::numbers::pi / 180.0;
+  IdealPoseSensorParams rectangle = cone;
+  rectangle.visibility_half_width_rad = 45.0 * std::numbers::pi / 180.0;
+  // 1.3 m up over the base, the target (1.1 m along x_W, -0.1 m along y_W, 1.23 m down) is 41.8
+  // degrees off the vertical along x_W. Nose on x_W: off along the body's x, outside 32 degrees.
+  // Nose on -y_W: off along the body's y (0.1 m along its x), inside 45 degrees.
+  for (const double yaw_rad : {0.0, -std::numbers::pi / 2.0}) {
+    const PlantState drone = DroneAt({0.0, 0.0, -1.3}, yaw_rad);
+    IdealPoseSensor by_cone(cone, world);
+    IdealPoseSensor by_rectangle(rectangle, world);
+    const auto seen_by_cone = by_cone.Poll(0.0, drone);
+    const auto seen_by_rectangle = by_rectangle.Poll(0.0, drone);
+    ASSERT_TRUE(seen_by_cone && seen_by_rectangle);
+    EXPECT_TRUE(seen_by_cone->base.valid && seen_by_rectangle->base.valid);
+    EXPECT_FALSE(seen_by_cone->target.valid) << yaw_rad;
+    EXPECT_EQ(seen_by_rectangle->target.valid, yaw_rad != 0.0) << yaw_rad;
+  }
+  // Behind the camera is never in the rectangle.
+  IdealPoseSensor by_rectangle(rectangle, world);
+  const auto under = by_rectangle.Poll(0.0, DroneAt({0.0, 0.0, 0.5}, 0.0));
+  ASSERT_TRUE(under);
+  EXPECT_FALSE(under->base.valid);
+}
+
 // A drone standing on the base at `yaw_rad`, settled on its feet (motors off).
 class RestingPlant {
  public:

@@ -16,6 +16,9 @@ std::string IdealPoseSensorParams::Validate() const {
       .NonNegative("position_noise_m", position_noise_m)
       .NonNegative("rotation_noise_rad", rotation_noise_rad)
       .InRange("visibility_half_angle_rad", visibility_half_angle_rad, 0.0, std::numbers::pi)
+      .InRange("visibility_half_width_rad", visibility_half_width_rad, -1.0, 1.57)
+      .Require(visibility_half_width_rad < 0.0 || visibility_half_angle_rad < 1.57,
+               "visibility_half_angle_rad < pi/2 with a rectangle (visibility_half_width_rad)")
       .Positive("max_range_m", max_range_m)
       .message();
 }
@@ -56,8 +59,14 @@ void IdealPoseSensor::Reset() {
 bool IdealPoseSensor::Visible(const Eigen::Vector3d& p_D_F) const {
   const double range = p_D_F.norm();
   if (range > params_.max_range_m) return false;
-  // Angle from Z_D: cos = z / range (the origin itself counts as seen).
-  return range == 0.0 || p_D_F.z() >= range * std::cos(params_.visibility_half_angle_rad);
+  if (range == 0.0) return true;  // the origin itself counts as seen
+  if (params_.visibility_half_width_rad >= 0.0) {
+    return p_D_F.z() > 0.0 &&
+           std::abs(p_D_F.x()) <= p_D_F.z() * std::tan(params_.visibility_half_angle_rad) &&
+           std::abs(p_D_F.y()) <= p_D_F.z() * std::tan(params_.visibility_half_width_rad);
+  }
+  // Angle from Z_D: cos = z / range.
+  return p_D_F.z() >= range * std::cos(params_.visibility_half_angle_rad);
 }
 
 void IdealPoseSensor::AddNoise(core::FramePose* pose) {

@@ -132,6 +132,7 @@ void ReadPoseSensor(config::YamlFields f, IdealPoseSensorParams* p) {
   f.Number("position_noise_m", &p->position_noise_m);
   f.Degrees("rotation_noise_deg", &p->rotation_noise_rad, 0.0, 90.0);
   f.Degrees("visibility_half_angle_deg", &p->visibility_half_angle_rad, 0.0, 180.0);
+  f.Degrees("visibility_half_width_deg", &p->visibility_half_width_rad, -1.0, 89.9);
   f.Number("max_range_m", &p->max_range_m);
   f.Seed("seed", &p->seed);
   f.RejectUnknownKeys();

@@ -20,6 +20,10 @@ struct IdealPoseSensorParams {
   /// A frame is seen when its origin lies within this angle of the body's down axis Z_D (the
   /// camera looks down, parallel to the body axes) and within max_range_m; pi: always seen.
   double visibility_half_angle_rad = std::numbers::pi;
+  /// When >= 0, the image's rectangle instead of the cone: a frame is seen when its origin lies
+  /// within visibility_half_angle_rad of Z_D along the body's x axis (the image's height with
+  /// the default mount) and within this along its y axis (the image's width); negative: the cone.
+  double visibility_half_width_rad = -1.0;
   double max_range_m = 100.0;
   std::uint64_t seed = 3;
 
