@@ -145,6 +145,26 @@ TEST(AscendingHeading, TheWideImageAxisPutsTheBodysRightAlongTheAprioriDirection
   p.u_D_apriori = {0.0, 0.5, -0.1};
   EXPECT_NEAR(p.AscendingYaw(), 0.0, 1e-15);
   EXPECT_NEAR((p.AscendingVelocity_D(0.0) - Eigen::Vector3d(0.0, 0.5, -0.1)).norm(), 0.0, 1e-15);
+  // Between the base's axes the body puts the line of its y axis on the nearest one, either way
+  // along it (the array stays square in the image, the turn at most a quarter): 50 degrees from
+  // x_W is nearer y_W (no turn), 40 degrees nearer x_W, -170 degrees nearer -x_W (the nose on
+  // -y_W, flown along -y_D), -80 degrees nearer -y_W (no turn, flown along -y_D).
+  const auto toward = [&p](double degrees) {
+    p.u_D_apriori = {std::cos(degrees * kDeg), std::sin(degrees * kDeg), 0.0};
+    return p.AscendingYaw();
+  };
+  EXPECT_NEAR(toward(50.0), 0.0, 1e-15);
+  EXPECT_NEAR(toward(40.0), -kPi / 2.0, 1e-15);
+  EXPECT_NEAR(toward(-170.0), -kPi / 2.0, 1e-15);
+  EXPECT_NEAR(toward(-80.0), 0.0, 1e-15);
+  EXPECT_NEAR(toward(100.0), 0.0, 1e-15);
+  // ... and flies u_D at the yaw it turned to: 40 degrees from x_W is 40 degrees past the
+  // body's y axis at yaw -90 degrees, toward its -x.
+  p.u_D_apriori = {std::cos(40.0 * kDeg), std::sin(40.0 * kDeg), 0.0};
+  EXPECT_NEAR((p.AscendingVelocity_D(-kPi / 2.0) -
+               Eigen::Vector3d(-std::sin(40.0 * kDeg), std::cos(40.0 * kDeg), 0.0))
+                  .norm(),
+              0.0, 1e-15);
 }
 
 MissionParams WithWideImageAxis() {

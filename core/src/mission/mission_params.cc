@@ -74,7 +74,14 @@ std::string ValidateNumbers(const MissionParams& p) {
 
 double MissionParams::AscendingYaw() const {
   if (ascending_heading == AscendingHeading::kBase) return 0.0;
-  return std::atan2(u_D_apriori.y(), u_D_apriori.x()) - std::numbers::pi / 2.0;
+  // The base's axis nearest u_D goes on the line of the body's y axis, either way along it (the
+  // image's width is as wide both ways): the base's square array stays square in the image (at
+  // 45 degrees it would span sqrt(2) times as much of the image's height), and the turn is at
+  // most a quarter, which take-off finishes before the ascent (a half turn at the yaw rate
+  // limit did not, and the smoothed frame's lag in yaw then moved the array's corners).
+  const double quarter = std::numbers::pi / 2.0;
+  const long nearest_axis = std::lround(std::atan2(u_D_apriori.y(), u_D_apriori.x()) / quarter);
+  return nearest_axis % 2 == 0 ? -quarter : 0.0;
 }
 
 Eigen::Vector3d MissionParams::AscendingVelocity_D(double body_yaw_rad) const {

@@ -21,7 +21,9 @@ enum class AscendingHeading {
   /// The camera's wider image axis along the a-priori direction: the body's y axis with the
   /// default mount (the image's width, 90 degrees against 65), so the base's array recedes and
   /// the target comes in along the image's 45 degree half-width (docs/rect_fov.md, "Ascending
-  /// along the image's width").
+  /// along the image's width"). The base's axis nearest u_D is put on its line, either way along
+  /// it: the body turns by a quarter turn or not at all, and the base's square array stays
+  /// square in the image.
   kWideImageAxis,
 };
 
@@ -77,7 +79,8 @@ struct MissionParams {
   Eigen::Vector3d u_D_apriori{1.0, 0.0, 0.0};
   AscendingHeading ascending_heading = AscendingHeading::kBase;
   /// The body's yaw in the base's frame while taking off and ascending, rad: 0 for kBase, and
-  /// for kWideImageAxis the yaw that puts the body's y axis along u_D_apriori.
+  /// for kWideImageAxis -pi/2 or 0: the one that puts the line of the body's y axis on the
+  /// base's axis nearest u_D_apriori.
   double AscendingYaw() const;
   /// u_D_apriori in the axes of a body at yaw body_yaw_rad in the base's frame (kBase: as given,
   /// the paper's body-frame u_D).
