@@ -6,6 +6,7 @@
 
 #include "cbfnav/config/param_check.h"
 #include "cbfnav/core/mission/mission_barriers.h"
+#include "cbfnav/core/navigation/relative_navigator.h"
 
 namespace cbfnav::core {
 namespace {
@@ -86,11 +87,7 @@ double MissionParams::AscendingYaw() const {
 
 Eigen::Vector3d MissionParams::AscendingVelocity_D(double body_yaw_rad) const {
   if (ascending_heading == AscendingHeading::kBase) return u_D_apriori;  // bit for bit
-  const double c = std::cos(body_yaw_rad);
-  const double s = std::sin(body_yaw_rad);
-  // R_D^W u: the base's axes turned by -yaw about z.
-  return {c * u_D_apriori.x() + s * u_D_apriori.y(), -s * u_D_apriori.x() + c * u_D_apriori.y(),
-          u_D_apriori.z()};
+  return YawRotation(body_yaw_rad).transpose() * u_D_apriori;  // R_D^W u
 }
 
 std::string MissionParams::Validate() const {
